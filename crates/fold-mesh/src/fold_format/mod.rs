@@ -1,0 +1,1 @@
+//! FOLD 1.x import and export.

@@ -1,0 +1,351 @@
+//! The fold line: cut a straight segment of the flat sheet into the mesh (the paper's "edge
+//! making"), then restore a constrained Delaunay triangulation around it.
+
+use crate::geom::{cross, dist, dot, lerp, norm, point_segment, sub, P2};
+use crate::ops::delaunay::AllowAll;
+use crate::ops::{FlipFilter, Location};
+use crate::{check_finite, Crease, EdgeId, EdgeKind, Mesh, MeshError, Transfer, VertexId};
+
+/// Options of [`Mesh::insert_segment`].
+#[derive(Copy, Clone, Debug)]
+pub struct InsertOptions {
+    /// Snap tolerance, relative to the local edge length: a fold end within it of a vertex (or
+    /// an edge) uses that vertex (or a point of that edge), and the line reuses a vertex it
+    /// passes within this distance of instead of splitting an edge next to it. Vertices never
+    /// move (that would change the rest shape of a sheet that is already deformed); the crease
+    /// may bend by up to this distance instead. Default 0.05.
+    pub snap_rel: f64,
+    /// Flip plain edges afterwards to restore a constrained Delaunay triangulation. Default on.
+    pub delaunay: bool,
+}
+
+impl Default for InsertOptions {
+    fn default() -> Self {
+        InsertOptions {
+            snap_rel: 0.05,
+            delaunay: true,
+        }
+    }
+}
+
+/// What [`Mesh::insert_segment`] made.
+#[derive(Clone, Debug)]
+pub struct Insertion {
+    /// The crease edges from p to q, in order.
+    pub chain: Vec<EdgeId>,
+    /// The vertices along the crease from p to q (one more than `chain`).
+    pub vertices: Vec<VertexId>,
+    /// Largest distance of a crease vertex from the requested segment p–q.
+    pub max_deviation: f64,
+    /// Crease edges of earlier folds that this one took over, with their old kind.
+    pub overwritten: Vec<(EdgeId, EdgeKind)>,
+    /// Every mutation made, for attribute transfer.
+    pub transfer: Transfer,
+}
+
+impl Mesh {
+    /// Cuts the straight segment `p`–`q` (material coordinates) into the mesh and marks its
+    /// edges with `crease`; see [`Mesh::insert_segment_with`].
+    ///
+    /// # Errors
+    /// As [`Mesh::insert_segment_with`].
+    pub fn insert_segment(
+        &mut self,
+        p: P2,
+        q: P2,
+        crease: Crease,
+        opts: &InsertOptions,
+    ) -> Result<Insertion, MeshError> {
+        self.insert_segment_with(p, q, crease, opts, &mut AllowAll)
+    }
+
+    /// Cuts the straight segment `p`–`q` into the mesh: creates `p` and `q` as vertices when
+    /// they are not (inside a face, on an edge or on the outline), walks from `p` to `q`
+    /// through the faces the segment crosses, splitting each crossed edge at the intersection,
+    /// reusing edges that lie on the line and vertices within the snap tolerance, marks the
+    /// chain with `crease`, then flips plain edges that `filter` allows back to constrained
+    /// Delaunay. The work grows with the faces crossed (plus the outline's length for the
+    /// validity check), not with the size of the mesh.
+    ///
+    /// # Errors
+    /// Checked before anything changes: [`MeshError::NotFinite`] for NaN/infinite coordinates,
+    /// [`MeshError::OutsideSheet`] naming a point off the sheet, [`MeshError::ZeroLength`] when
+    /// p and q coincide (or snap to one vertex), [`MeshError::BadSegment`] when the segment
+    /// leaves the sheet or runs along its outline.
+    pub fn insert_segment_with(
+        &mut self,
+        p: P2,
+        q: P2,
+        crease: Crease,
+        opts: &InsertOptions,
+        filter: &mut dyn FlipFilter,
+    ) -> Result<Insertion, MeshError> {
+        check_finite(|| "fold start".into(), p)?;
+        check_finite(|| "fold end".into(), q)?;
+        let snap = opts.snap_rel.max(0.0);
+        let seg_err = |why: &str| MeshError::BadSegment {
+            x0: p[0],
+            y0: p[1],
+            x1: q[0],
+            y1: q[1],
+            why: why.into(),
+        };
+        // Everything that can be wrong with the input is found before the mesh changes.
+        let fp = self.find_face(p)?;
+        let lp = self.classify(fp, p, snap);
+        let saved_hint = self.locate_hint;
+        self.locate_hint = fp;
+        let fq = self.find_face(q);
+        self.locate_hint = saved_hint;
+        let fq = fq?;
+        let lq = self.classify(fq, q, snap);
+        let tol_len = snap * 0.5 * (self.face_scale(fp) + self.face_scale(fq));
+        let same_vertex = matches!((lp, lq), (Location::Vertex(a), Location::Vertex(b)) if a == b);
+        if dist(p, q) <= tol_len.max(f64::EPSILON * norm(p).max(norm(q))) || same_vertex {
+            return Err(MeshError::ZeroLength {
+                x0: p[0],
+                y0: p[1],
+                x1: q[0],
+                y1: q[1],
+                tol: tol_len,
+            });
+        }
+        self.check_against_outline(p, q, tol_len)
+            .map_err(|w| seg_err(&w))?;
+
+        let mut tr = Transfer::default();
+        let vp = self.materialize(lp, &mut tr)?;
+        if let Some(f) = self.any_face_at(vp) {
+            self.locate_hint = f;
+        }
+        let fq = self.find_face(q)?;
+        let lq = self.classify(fq, q, snap);
+        let vq = self.materialize(lq, &mut tr)?;
+        if vq == vp {
+            return Err(MeshError::ZeroLength {
+                x0: p[0],
+                y0: p[1],
+                x1: q[0],
+                y1: q[1],
+                tol: tol_len,
+            });
+        }
+
+        let (chain, vertices) = self.walk(vp, vq, snap, &mut tr).map_err(|w| seg_err(&w))?;
+        let mut overwritten = Vec::new();
+        for &e in &chain {
+            let old = self.edge_kind(e);
+            if old.is_crease() {
+                overwritten.push((e, old));
+            }
+            self.e_kind[e.idx()] = EdgeKind::Crease(crease);
+        }
+        self.next_fold = self.next_fold.max(crease.fold.0 + 1);
+        if opts.delaunay {
+            let mut seeds: Vec<EdgeId> = tr.new_edges.clone();
+            for &v in &vertices {
+                for h in self.outgoing(v) {
+                    seeds.push(h.edge());
+                    seeds.push(self.next(h).edge());
+                }
+            }
+            let flipped = self.make_delaunay(seeds, filter);
+            tr.flipped_edges.extend(flipped);
+        }
+        if let Some(f) = self.any_face_at(vq) {
+            self.locate_hint = f;
+        }
+        let max_deviation = vertices
+            .iter()
+            .map(|&v| point_segment(self.uv(v), p, q).0)
+            .fold(0.0, f64::max);
+        Ok(Insertion {
+            chain,
+            vertices,
+            max_deviation,
+            overwritten,
+            transfer: tr,
+        })
+    }
+
+    /// Rejects segments that cross the outline or run along it (for a non-convex sheet or
+    /// a sheet with holes, the segment may leave the paper even when both ends are on it).
+    fn check_against_outline(&self, p: P2, q: P2, tol: f64) -> Result<(), String> {
+        let d = sub(q, p);
+        let len = norm(d);
+        for &s in &self.boundary_loops {
+            for h in self.boundary_loop(s) {
+                let (a, b) = (self.uv(self.origin(h)), self.uv(self.head(h)));
+                let da = cross(d, sub(a, p)) / len;
+                let db = cross(d, sub(b, p)) / len;
+                if da.abs() <= tol && db.abs() <= tol {
+                    // Collinear: overlapping the outline by more than the tolerance is a fold
+                    // along the paper's edge, which folds nothing.
+                    let sa = dot(sub(a, p), d) / len;
+                    let sb = dot(sub(b, p), d) / len;
+                    let overlap = sa.max(sb).min(len) - sa.min(sb).max(0.0);
+                    if overlap > tol {
+                        return Err("runs along the edge of the sheet".into());
+                    }
+                    continue;
+                }
+                let e = sub(b, a);
+                let elen = norm(e);
+                let dp = cross(e, sub(p, a)) / elen;
+                let dq = cross(e, sub(q, a)) / elen;
+                if ((da > tol && db < -tol) || (da < -tol && db > tol))
+                    && ((dp > tol && dq < -tol) || (dp < -tol && dq > tol))
+                {
+                    let t = dp / (dp - dq);
+                    let x = lerp(p, q, t);
+                    return Err(format!("leaves the sheet near ({:.6}, {:.6})", x[0], x[1]));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Makes a located point a vertex.
+    fn materialize(&mut self, loc: Location, tr: &mut Transfer) -> Result<VertexId, MeshError> {
+        Ok(match loc {
+            Location::Vertex(v) => v,
+            Location::Edge(e, t) => {
+                let (m, t2) = self.split_edge(e, t)?;
+                tr.extend(t2);
+                m
+            }
+            Location::Face(f, w) => {
+                let (m, t2) = self.split_face(f, w)?;
+                tr.extend(t2);
+                m
+            }
+        })
+    }
+
+    /// Walks from `vp` to `vq` along the straight line between them; returns the chain.
+    fn walk(
+        &mut self,
+        vp: VertexId,
+        vq: VertexId,
+        snap: f64,
+        tr: &mut Transfer,
+    ) -> Result<(Vec<EdgeId>, Vec<VertexId>), String> {
+        let a0 = self.uv(vp);
+        let b0 = self.uv(vq);
+        let d = sub(b0, a0);
+        let len = norm(d);
+        let s_of = |x: P2| dot(sub(x, a0), d) / (len * len);
+        let off = |x: P2| (cross(d, sub(x, a0)) / len).abs();
+        let mut cur = vp;
+        let mut chain = Vec::new();
+        let mut vertices = vec![vp];
+        let limit = self.n_edges() + 64;
+        for _ in 0..limit {
+            if cur == vq {
+                return Ok((chain, vertices));
+            }
+            let s_cur = s_of(self.uv(cur));
+            let tol = snap * self.vertex_scale(cur);
+            // (a) An existing edge along the line.
+            let mut best: Option<(f64, crate::HalfedgeId)> = None;
+            for h in self.outgoing(cur) {
+                let w = self.head(h);
+                let pw = self.uv(w);
+                let ahead = s_of(pw) > s_cur + 1e-12 && s_of(pw) <= 1.0 + tol / len;
+                if w == vq || (ahead && off(pw) <= tol) {
+                    let dir = sub(pw, self.uv(cur));
+                    let cosang = dot(dir, d) / (norm(dir) * len);
+                    let score = if w == vq { 2.0 } else { cosang };
+                    if cosang > 0.0 && best.is_none_or(|(b, _)| score > b) {
+                        best = Some((score, h));
+                    }
+                }
+            }
+            if let Some((_, h)) = best {
+                if self.face_of(h).is_none() || self.face_of(h.twin()).is_none() {
+                    return Err("runs along the edge of the sheet".into());
+                }
+                chain.push(h.edge());
+                cur = self.head(h);
+                vertices.push(cur);
+                continue;
+            }
+            // (b) The face whose corner at `cur` the line enters.
+            let pc = self.uv(cur);
+            let mut wedge: Option<(f64, crate::HalfedgeId)> = None;
+            for h in self.outgoing(cur) {
+                if self.face_of(h).is_none() {
+                    continue;
+                }
+                let pa = self.uv(self.head(h));
+                let pb = self.uv(self.origin(self.next(self.next(h))));
+                let (ua, ub) = (sub(pa, pc), sub(pb, pc));
+                let sa = cross(ua, d) / (norm(ua) * len);
+                let sb = cross(d, ub) / (norm(ub) * len);
+                let score = sa.min(sb);
+                if wedge.is_none_or(|(b, _)| score > b) {
+                    wedge = Some((score, h));
+                }
+            }
+            let Some((score, h)) = wedge else {
+                return Err(format!("leaves the sheet at vertex {cur}"));
+            };
+            if score < -1e-9 {
+                return Err(format!(
+                    "leaves the sheet near ({:.6}, {:.6})",
+                    pc[0], pc[1]
+                ));
+            }
+            let opp = self.next(h); // a -> b, opposite `cur`
+            let (va, vb) = (self.origin(opp), self.head(opp));
+            let (pa, pb) = (self.uv(va), self.uv(vb));
+            let ab = sub(pb, pa);
+            let denom = cross(d, ab);
+            let u = if denom.abs() > 0.0 {
+                (cross(d, sub(a0, pa)) / denom).clamp(0.0, 1.0)
+            } else {
+                0.5
+            };
+            let elen = norm(ab);
+            let etol = snap * elen;
+            let to_a = h;
+            let to_b = self.next(opp).twin();
+            let hn = if u * elen <= etol {
+                to_a
+            } else if (1.0 - u) * elen <= etol {
+                to_b
+            } else {
+                let e = opp.edge();
+                let t = if self.edge_vertices(e)[0] == va {
+                    u
+                } else {
+                    1.0 - u
+                };
+                match self.split_edge(e, t) {
+                    Ok((m, t2)) => {
+                        tr.extend(t2);
+                        self.halfedge_between(cur, m)
+                            .ok_or("split lost the new edge")?
+                    }
+                    // Rounding made the split degenerate: take the nearer corner.
+                    Err(_) => {
+                        if u < 0.5 {
+                            to_a
+                        } else {
+                            to_b
+                        }
+                    }
+                }
+            };
+            if self.face_of(hn).is_none() || self.face_of(hn.twin()).is_none() {
+                return Err("runs along the edge of the sheet".into());
+            }
+            chain.push(hn.edge());
+            cur = self.head(hn);
+            vertices.push(cur);
+        }
+        Err(format!(
+            "walk from {vp} to {vq} did not arrive (internal error)"
+        ))
+    }
+}
