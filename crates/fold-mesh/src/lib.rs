@@ -19,6 +19,7 @@ pub mod fold_format;
 mod geom;
 mod handles;
 mod hinge;
+mod journal;
 mod kind;
 mod mesh;
 mod ops;

@@ -31,6 +31,8 @@ pub struct Mesh {
     pub(crate) next_fold: u32,
     /// A face near the last insertion: the start of the next point-location walk.
     pub(crate) locate_hint: FaceId,
+    /// Undo log of the composed operation in progress, if any.
+    pub(crate) journal: Option<crate::journal::Journal>,
 }
 
 impl Mesh {
@@ -149,6 +151,7 @@ impl Mesh {
             area: 0.0,
             next_fold: 0,
             locate_hint: FaceId(0),
+            journal: None,
         };
         let mut seen = vec![false; mesh.he_origin.len()];
         for h in 0..mesh.he_origin.len() {
@@ -391,7 +394,7 @@ impl Mesh {
         if let EdgeKind::Crease(c) = kind {
             self.next_fold = self.next_fold.max(c.fold.0 + 1);
         }
-        self.e_kind[e.idx()] = kind;
+        self.set_kind(e, kind);
         Ok(())
     }
 

@@ -1,7 +1,7 @@
 //! Flip an interior edge inside its quadrilateral.
 
-use crate::geom::orient;
-use crate::{EdgeId, Mesh, MeshError};
+use super::split_edge::well_shaped;
+use crate::{EdgeId, FaceId, Mesh, MeshError};
 
 impl Mesh {
     /// True when `e` can be flipped: interior, not a crease, its two faces form a strictly
@@ -26,9 +26,7 @@ impl Mesh {
         let c = self.origin(self.next(self.next(h)));
         let d = self.origin(self.next(self.next(ht)));
         let (pa, pb, pc, pd) = (self.uv(a), self.uv(b), self.uv(c), self.uv(d));
-        let scale = crate::geom::dist(pc, pd).max(crate::geom::dist(pa, pb));
-        let min = 1e-9 * scale * scale;
-        if orient(pd, pb, pc) <= min || orient(pc, pa, pd) <= min {
+        if !well_shaped(pd, pb, pc) || !well_shaped(pc, pa, pd) {
             return Err(format!(
                 "the quadrilateral around {e} is not strictly convex"
             ));
@@ -59,17 +57,17 @@ impl Mesh {
         let c = self.origin(n2);
         let d = self.origin(m2);
         if self.v_he[a.idx()] == h {
-            self.v_he[a.idx()] = m1;
+            self.set_vertex_he(a, m1);
         }
         if self.v_he[b.idx()] == ht {
-            self.v_he[b.idx()] = n1;
+            self.set_vertex_he(b, n1);
         }
-        self.he_origin[h.idx()] = c;
-        self.he_origin[ht.idx()] = d;
+        self.set_origin(h, c);
+        self.set_origin(ht, d);
         self.link(&[h, m2, n1], f);
         self.link(&[ht, n2, m1], g);
-        self.f_he[f as usize] = h;
-        self.f_he[g as usize] = ht;
+        self.set_face_he(FaceId(f), h);
+        self.set_face_he(FaceId(g), ht);
         Ok(())
     }
 }

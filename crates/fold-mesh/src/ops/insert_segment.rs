@@ -13,7 +13,8 @@ pub struct InsertOptions {
     /// an edge) uses that vertex (or a point of that edge), and the line reuses a vertex it
     /// passes within this distance of instead of splitting an edge next to it. Vertices never
     /// move (that would change the rest shape of a sheet that is already deformed); the crease
-    /// may bend by up to this distance instead. Default 0.05.
+    /// runs straight between its (snapped) ends and may bend by up to this distance at a
+    /// reused vertex, so it lies within twice the tolerance of the requested line. Default 0.05.
     pub snap_rel: f64,
     /// Flip plain edges afterwards to restore a constrained Delaunay triangulation. Default on.
     pub delaunay: bool,
@@ -110,9 +111,40 @@ impl Mesh {
                 tol: tol_len,
             });
         }
-        self.check_against_outline(p, q, tol_len)
+        // Judge the segment between the points it will really join, after snapping.
+        let (sp, sq) = (self.location_point(lp, p), self.location_point(lq, q));
+        self.check_against_outline(sp, sq, tol_len)
             .map_err(|w| seg_err(&w))?;
 
+        self.begin_journal();
+        let out = self.insert_checked(p, q, lp, crease, opts, filter, tol_len);
+        match out {
+            Ok(_) => self.commit_journal(),
+            Err(_) => self.rollback_journal(),
+        }
+        out
+    }
+
+    /// The mutating part of [`Mesh::insert_segment_with`], run under the undo journal.
+    #[allow(clippy::too_many_arguments)]
+    fn insert_checked(
+        &mut self,
+        p: P2,
+        q: P2,
+        lp: Location,
+        crease: Crease,
+        opts: &InsertOptions,
+        filter: &mut dyn FlipFilter,
+        tol_len: f64,
+    ) -> Result<Insertion, MeshError> {
+        let snap = opts.snap_rel.max(0.0);
+        let seg_err = |why: &str| MeshError::BadSegment {
+            x0: p[0],
+            y0: p[1],
+            x1: q[0],
+            y1: q[1],
+            why: why.into(),
+        };
         let mut tr = Transfer::default();
         let vp = self.materialize(lp, &mut tr)?;
         if let Some(f) = self.any_face_at(vp) {
@@ -138,7 +170,7 @@ impl Mesh {
             if old.is_crease() {
                 overwritten.push((e, old));
             }
-            self.e_kind[e.idx()] = EdgeKind::Crease(crease);
+            self.set_kind(e, EdgeKind::Crease(crease));
         }
         self.next_fold = self.next_fold.max(crease.fold.0 + 1);
         if opts.delaunay {
@@ -205,6 +237,18 @@ impl Mesh {
         Ok(())
     }
 
+    /// Where a located point will be once it is a vertex.
+    fn location_point(&self, loc: Location, p: P2) -> P2 {
+        match loc {
+            Location::Vertex(v) => self.uv(v),
+            Location::Edge(e, t) => {
+                let [a, b] = self.edge_vertices(e);
+                lerp(self.uv(a), self.uv(b), t)
+            }
+            Location::Face(..) => p,
+        }
+    }
+
     /// Makes a located point a vertex.
     fn materialize(&mut self, loc: Location, tr: &mut Transfer) -> Result<VertexId, MeshError> {
         Ok(match loc {
@@ -251,8 +295,14 @@ impl Mesh {
             for h in self.outgoing(cur) {
                 let w = self.head(h);
                 let pw = self.uv(w);
-                let ahead = s_of(pw) > s_cur + 1e-12 && s_of(pw) <= 1.0 + tol / len;
-                if w == vq || (ahead && off(pw) <= tol) {
+                // Strictly between here and the end (which sits at s = 1).
+                let ahead = s_of(pw) > s_cur + 1e-12 && s_of(pw) < 1.0;
+                // The outline is never part of a crease, and only the end may be reached on it:
+                // snapping to an outline vertex where the line grazes the outline would leave
+                // the rest of the line running off or along the paper's edge.
+                let interior =
+                    !self.is_boundary_edge(h.edge()) && (w == vq || !self.is_boundary_vertex(w));
+                if interior && (w == vq || (ahead && off(pw) <= tol)) {
                     let dir = sub(pw, self.uv(cur));
                     let cosang = dot(dir, d) / (norm(dir) * len);
                     let score = if w == vq { 2.0 } else { cosang };
@@ -262,16 +312,17 @@ impl Mesh {
                 }
             }
             if let Some((_, h)) = best {
-                if self.face_of(h).is_none() || self.face_of(h.twin()).is_none() {
-                    return Err("runs along the edge of the sheet".into());
-                }
                 chain.push(h.edge());
                 cur = self.head(h);
                 vertices.push(cur);
                 continue;
             }
-            // (b) The face whose corner at `cur` the line enters.
+            // (b) The face whose corner at `cur` the line enters. Aim from `cur` at the end:
+            // after a snap `cur` lies off the line by up to the tolerance, and near the outline
+            // the line's own direction could point off the sheet.
             let pc = self.uv(cur);
+            let dl = sub(b0, pc);
+            let dlen = norm(dl);
             let mut wedge: Option<(f64, crate::HalfedgeId)> = None;
             for h in self.outgoing(cur) {
                 if self.face_of(h).is_none() {
@@ -280,8 +331,8 @@ impl Mesh {
                 let pa = self.uv(self.head(h));
                 let pb = self.uv(self.origin(self.next(self.next(h))));
                 let (ua, ub) = (sub(pa, pc), sub(pb, pc));
-                let sa = cross(ua, d) / (norm(ua) * len);
-                let sb = cross(d, ub) / (norm(ub) * len);
+                let sa = cross(ua, dl) / (norm(ua) * dlen);
+                let sb = cross(dl, ub) / (norm(ub) * dlen);
                 let score = sa.min(sb);
                 if wedge.is_none_or(|(b, _)| score > b) {
                     wedge = Some((score, h));
@@ -300,9 +351,9 @@ impl Mesh {
             let (va, vb) = (self.origin(opp), self.head(opp));
             let (pa, pb) = (self.uv(va), self.uv(vb));
             let ab = sub(pb, pa);
-            let denom = cross(d, ab);
+            let denom = cross(dl, ab);
             let u = if denom.abs() > 0.0 {
-                (cross(d, sub(a0, pa)) / denom).clamp(0.0, 1.0)
+                (cross(dl, sub(pc, pa)) / denom).clamp(0.0, 1.0)
             } else {
                 0.5
             };
@@ -310,9 +361,19 @@ impl Mesh {
             let etol = snap * elen;
             let to_a = h;
             let to_b = self.next(opp).twin();
-            let hn = if u * elen <= etol {
+            // Snapping is judged against the requested line, so that snaps cannot accumulate
+            // into a drift along a lattice direction.
+            let snappable = |m: &Mesh, hh: crate::HalfedgeId| {
+                let w = m.head(hh);
+                !m.is_boundary_edge(hh.edge())
+                    && (w == vq
+                        || (!m.is_boundary_vertex(w)
+                            && off(m.uv(w)) <= tol.max(etol)
+                            && s_of(m.uv(w)) > s_cur + 1e-9))
+            };
+            let hn = if u * elen <= etol && snappable(self, to_a) {
                 to_a
-            } else if (1.0 - u) * elen <= etol {
+            } else if (1.0 - u) * elen <= etol && snappable(self, to_b) {
                 to_b
             } else {
                 let e = opp.edge();
@@ -327,12 +388,19 @@ impl Mesh {
                         self.halfedge_between(cur, m)
                             .ok_or("split lost the new edge")?
                     }
-                    // Rounding made the split degenerate: take the nearer corner.
+                    // The split would make a rounding-level sliver: the line passes (nearly)
+                    // through a corner. Take that corner if it lies ahead.
                     Err(_) => {
-                        if u < 0.5 {
-                            to_a
+                        let near = if u < 0.5 { to_a } else { to_b };
+                        let w = self.head(near);
+                        if s_of(self.uv(w)) > s_cur + 1e-9 || w == vq {
+                            near
                         } else {
-                            to_b
+                            let pw = self.uv(w);
+                            return Err(format!(
+                                "passes too close to the vertex at ({:.6}, {:.6}) to be cut cleanly (move it by a little more than {:.3e})",
+                                pw[0], pw[1], etol
+                            ));
                         }
                     }
                 }

@@ -37,9 +37,7 @@ impl Mesh {
                 let c = self.origin(self.next(self.next(side)));
                 let (p, q) = (self.uv(self.origin(side)), self.uv(self.head(side)));
                 let cc = self.uv(c);
-                if crate::geom::orient(p, m_uv, cc) <= 0.0
-                    || crate::geom::orient(m_uv, q, cc) <= 0.0
-                {
+                if !well_shaped(p, m_uv, cc) || !well_shaped(m_uv, q, cc) {
                     return Err(MeshError::Precondition {
                         op: "split edge",
                         why: format!("splitting {e} at {t} would make a degenerate face"),
@@ -66,11 +64,11 @@ impl Mesh {
             ..Transfer::default()
         };
         // ht now runs m -> a; ht2 runs b -> m.
-        self.he_origin[ht.idx()] = m;
+        self.set_origin(ht, m);
         if self.v_he[b.idx()] == ht {
-            self.v_he[b.idx()] = ht2;
+            self.set_vertex_he(b, ht2);
         }
-        self.v_he[m.idx()] = h2;
+        self.set_vertex_he(m, h2);
 
         // Side of h (a -> m, m -> b).
         if let Some(f) = self.face_of(h) {
@@ -82,14 +80,14 @@ impl Mesh {
             let g = self.push_face(h2);
             self.link(&[h, dh, n2], f.0);
             self.link(&[h2, n1, dt], g.0);
-            self.f_he[f.idx()] = h;
+            self.set_face_he(f, h);
             tr.new_edges.push(d);
             tr.new_faces.push(g);
         } else {
             let after = self.next(h);
-            self.he_next[h.idx()] = h2;
-            self.he_next[h2.idx()] = after;
-            self.he_face[h2.idx()] = NONE;
+            self.set_next(h, h2);
+            self.set_next(h2, after);
+            self.set_face(h2, NONE);
         }
         // Side of ht (b -> m, m -> a).
         if let Some(k) = self.face_of(ht) {
@@ -101,14 +99,14 @@ impl Mesh {
             let l = self.push_face(ht2);
             self.link(&[ht, p1, et], k.0);
             self.link(&[ht2, eh, p2], l.0);
-            self.f_he[k.idx()] = ht;
+            self.set_face_he(k, ht);
             tr.new_edges.push(d);
             tr.new_faces.push(l);
         } else {
             let prev = ht_prev.expect("found above");
-            self.he_next[prev.idx()] = ht2;
-            self.he_next[ht2.idx()] = ht;
-            self.he_face[ht2.idx()] = NONE;
+            self.set_next(prev, ht2);
+            self.set_next(ht2, ht);
+            self.set_face(ht2, NONE);
         }
         Ok((m, tr))
     }
@@ -145,12 +143,24 @@ impl Mesh {
     /// Links three half-edges into face `f` and points their origins at them where needed.
     pub(crate) fn link(&mut self, hs: &[HalfedgeId; 3], f: u32) {
         for k in 0..3 {
-            self.he_next[hs[k].idx()] = hs[(k + 1) % 3];
-            self.he_face[hs[k].idx()] = f;
+            self.set_next(hs[k], hs[(k + 1) % 3]);
+            self.set_face(hs[k], f);
             let o = self.he_origin[hs[k].idx()];
             if self.v_he[o.idx()].0 == NONE {
-                self.v_he[o.idx()] = hs[k];
+                self.set_vertex_he(o, hs[k]);
             }
         }
     }
+}
+
+/// Minimum of twice a new face's area over its longest edge squared. Far below any useful
+/// triangle, far above rounding: a split that would go below it is refused, so that no
+/// operation produces a face that [`Mesh::validate`] calls a sliver.
+pub(crate) const MIN_SHAPE: f64 = 1e-8;
+
+/// True when triangle (a, b, c) is counter-clockwise and not a rounding-level sliver.
+pub(crate) fn well_shaped(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> bool {
+    use crate::geom::{dist, orient};
+    let l = dist(a, b).max(dist(b, c)).max(dist(c, a));
+    orient(a, b, c) > MIN_SHAPE * l * l
 }

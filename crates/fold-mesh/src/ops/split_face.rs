@@ -1,6 +1,6 @@
 //! Insert a vertex inside a face (three faces replace one).
 
-use crate::geom::orient;
+use super::split_edge::well_shaped;
 use crate::{EdgeKind, FaceId, Mesh, MeshError, NewVertex, Transfer, VertexId};
 
 impl Mesh {
@@ -36,7 +36,7 @@ impl Mesh {
             bary[0] * pa[0] + bary[1] * pb[0] + bary[2] * pc[0],
             bary[0] * pa[1] + bary[1] * pb[1] + bary[2] * pc[1],
         ];
-        if orient(pa, pb, p) <= 0.0 || orient(pb, pc, p) <= 0.0 || orient(pc, pa, p) <= 0.0 {
+        if !well_shaped(pa, pb, p) || !well_shaped(pb, pc, p) || !well_shaped(pc, pa, p) {
             return Err(MeshError::Precondition {
                 op: "split face",
                 why: format!("point {p:?} is too close to an edge of {f}"),
@@ -55,7 +55,7 @@ impl Mesh {
         self.link(&[ha, bm, ma], f.0);
         self.link(&[hb, cm, mb], g.0);
         self.link(&[hc, am, mc], k.0);
-        self.f_he[f.idx()] = ha;
+        self.set_face_he(f, ha);
         let tr = Transfer {
             new_vertices: vec![NewVertex {
                 vertex: m,
