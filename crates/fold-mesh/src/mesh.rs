@@ -362,6 +362,20 @@ impl Mesh {
             .sum()
     }
 
+    /// Reserves room for `vertices` more vertices (and the edges and faces that splits make
+    /// with them), so the next operations do not reallocate the arrays. Growth is amortised
+    /// anyway; this only matters when one operation's latency counts.
+    pub fn reserve(&mut self, vertices: usize) {
+        self.uv.reserve(vertices);
+        self.v_he.reserve(vertices);
+        // Each new vertex brings at most 3 edges (6 half-edges) and 2 faces.
+        self.e_kind.reserve(3 * vertices);
+        self.he_origin.reserve(6 * vertices);
+        self.he_next.reserve(6 * vertices);
+        self.he_face.reserve(6 * vertices);
+        self.f_he.reserve(2 * vertices);
+    }
+
     /// A fresh fold id, distinct from every id this mesh handed out or imported.
     pub fn new_fold_id(&mut self) -> FoldId {
         let id = FoldId(self.next_fold);

@@ -107,18 +107,17 @@ impl Mesh {
         for o in &self.he_origin {
             total[o.idx()] += 1;
         }
-        for v in 0..nv {
+        for (v, &count) in total.iter().enumerate() {
             let vv = VertexId(v as u32);
             let h = self.v_he[v];
             if h.idx() >= nh || self.origin(h) != vv {
                 return Err(format!("{vv}: its half-edge starts elsewhere"));
             }
             let fan: Vec<HalfedgeId> = self.outgoing(vv).collect();
-            if fan.len() != total[v] {
+            if fan.len() != count {
                 return Err(format!(
-                    "{vv}: non-manifold ({} of {} outgoing half-edges in its fan)",
-                    fan.len(),
-                    total[v]
+                    "{vv}: non-manifold ({} of {count} outgoing half-edges in its fan)",
+                    fan.len()
                 ));
             }
             let bnd = fan.iter().filter(|h| self.he_face[h.idx()] == NONE).count();
