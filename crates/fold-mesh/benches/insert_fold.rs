@@ -12,7 +12,13 @@ fn main() {
     let mut rows = Vec::new();
     println!(
         "{:>8} {:>8} {:>10} {:>12} {:>14} {:>14} {:>12}",
-        "faces", "crossed", "median_us", "us_per_cross", "cold_median_us", "clone_us(ref)", "validate_us"
+        "faces",
+        "crossed",
+        "median_us",
+        "us_per_cross",
+        "cold_median_us",
+        "clone_us(ref)",
+        "validate_us"
     );
     for target in [1_000usize, 10_000, 100_000] {
         // A square of side 1 with about `target` faces: faces ≈ 2 / (h² √3/2).
@@ -33,7 +39,12 @@ fn main() {
             }
             let t = Instant::now();
             let ins = m
-                .insert_segment([0.0, 0.4377], [1.0, 0.5621], Crease::new(FoldId(0), 90.0), &InsertOptions::default())
+                .insert_segment(
+                    [0.0, 0.4377],
+                    [1.0, 0.5621],
+                    Crease::new(FoldId(0), 90.0),
+                    &InsertOptions::default(),
+                )
                 .expect("fold");
             if warm {
                 times.push(t.elapsed().as_secs_f64());
@@ -71,7 +82,11 @@ fn main() {
         .unwrap_or_default();
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
         .unwrap_or_default();
     let json = format!(
         "{{\"bench\":\"insert_fold\",\"commit\":\"{}\",\"cpu\":\"{}\",\"rows\":[{}]}}\n",
