@@ -1,0 +1,221 @@
+//! Sparse assembly: the Hessian's pattern is computed once per topology and pin set, then
+//! filled in place every Newton iteration through a slot table (no triplets rebuilt).
+
+use crate::{CoreError, ElementSink, ShellModel, Vec3};
+
+/// Lower-triangular CSC pattern of the free-dof Hessian, and where each element's entries go.
+#[derive(Clone, Debug)]
+pub struct Pattern {
+    /// Free dofs.
+    pub n: usize,
+    /// Vertex → first dof (`usize::MAX` when pinned).
+    pub dof: Vec<usize>,
+    /// Column pointers (length n + 1).
+    pub col_ptr: Vec<usize>,
+    /// Row indices, sorted within each column, lower triangle (row ≥ column).
+    pub row_idx: Vec<usize>,
+    /// Position of each column's diagonal entry in `row_idx`.
+    pub diag: Vec<usize>,
+    /// Per element (faces and hinges, in evaluation order): offset into `slots`.
+    elem_start: Vec<usize>,
+    /// For each element, for each entry of its dense `3k × 3k` column-major Hessian: the value
+    /// index, or `u32::MAX` when it lands on a pinned dof or in the upper triangle.
+    slots: Vec<u32>,
+    /// Element vertex lists as recorded (to detect a model that changed under the pattern).
+    elem_verts: Vec<[usize; 4]>,
+}
+
+const SKIP: u32 = u32::MAX;
+
+/// Records which vertices each element couples.
+struct Recorder {
+    elems: Vec<[usize; 4]>,
+}
+
+impl ElementSink for Recorder {
+    fn add(&mut self, verts: &[usize], _: f64, _: &[f64], _: Option<&[f64]>) {
+        if verts.len() >= 3 {
+            let mut e = [usize::MAX; 4];
+            e[..verts.len()].copy_from_slice(verts);
+            self.elems.push(e);
+        }
+    }
+}
+
+impl Pattern {
+    /// Builds the pattern of `model` with the vertices for which `dof` is `usize::MAX`
+    /// eliminated.
+    ///
+    /// # Errors
+    /// As [`ShellModel::eval`] at `x` (used only to enumerate the elements).
+    pub fn new(model: &ShellModel, x: &[Vec3], dof: Vec<usize>, n: usize) -> Result<Pattern, CoreError> {
+        let mut rec = Recorder { elems: Vec::new() };
+        model.eval(x, false, &mut rec)?;
+        // Column sets (lower triangle) from vertex adjacency.
+        let mut cols: Vec<Vec<usize>> = vec![Vec::new(); n];
+        for j in 0..n {
+            cols[j].push(j);
+        }
+        for e in &rec.elems {
+            let k = e.iter().take_while(|&&v| v != usize::MAX).count();
+            for a in 0..k {
+                for b in 0..k {
+                    let (da, db) = (dof[e[a]], dof[e[b]]);
+                    if da == usize::MAX || db == usize::MAX {
+                        continue;
+                    }
+                    for r in 0..3 {
+                        for c in 0..3 {
+                            let (gr, gc) = (da + r, db + c);
+                            if gr >= gc {
+                                cols[gc].push(gr);
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::new();
+        let mut diag = Vec::with_capacity(n);
+        col_ptr.push(0);
+        for (j, c) in cols.iter_mut().enumerate() {
+            c.sort_unstable();
+            c.dedup();
+            diag.push(row_idx.len() + c.iter().position(|&r| r == j).expect("diagonal present"));
+            row_idx.extend_from_slice(c);
+            col_ptr.push(row_idx.len());
+        }
+        drop(cols);
+        let find = |r: usize, c: usize| -> u32 {
+            let s = &row_idx[col_ptr[c]..col_ptr[c + 1]];
+            (col_ptr[c] + s.binary_search(&r).expect("entry in pattern")) as u32
+        };
+        let mut elem_start = Vec::with_capacity(rec.elems.len() + 1);
+        let mut slots = Vec::new();
+        for e in &rec.elems {
+            elem_start.push(slots.len());
+            let k = e.iter().take_while(|&&v| v != usize::MAX).count();
+            let m = 3 * k;
+            // Column-major over the element's dense Hessian.
+            for jc in 0..m {
+                for ir in 0..m {
+                    let (da, db) = (dof[e[ir / 3]], dof[e[jc / 3]]);
+                    if da == usize::MAX || db == usize::MAX {
+                        slots.push(SKIP);
+                        continue;
+                    }
+                    let (gr, gc) = (da + ir % 3, db + jc % 3);
+                    slots.push(if gr >= gc { find(gr, gc) } else { SKIP });
+                }
+            }
+        }
+        elem_start.push(slots.len());
+        Ok(Pattern {
+            n,
+            dof,
+            col_ptr,
+            row_idx,
+            diag,
+            elem_start,
+            slots,
+            elem_verts: rec.elems,
+        })
+    }
+
+    /// Number of stored (lower-triangle) entries.
+    pub fn nnz(&self) -> usize {
+        self.row_idx.len()
+    }
+
+    /// True when `model` still has the elements this pattern was built for.
+    pub fn matches(&self, model: &ShellModel) -> bool {
+        let nf = model.faces().len();
+        let nh = model.hinges().len();
+        if nf + nh != self.elem_verts.len() {
+            return false;
+        }
+        model
+            .faces()
+            .iter()
+            .map(|f| [f[0], f[1], f[2], usize::MAX])
+            .chain(model.hinges().iter().map(|h| h.verts.map(|v| v.idx())))
+            .zip(&self.elem_verts)
+            .all(|(a, b)| a == *b)
+    }
+}
+
+/// Fills values, gradient and energy in one [`ShellModel::eval`] pass.
+pub struct Assembler<'a> {
+    pat: &'a Pattern,
+    /// Hessian values (lower triangle, pattern order).
+    pub values: &'a mut [f64],
+    /// Gradient over free dofs.
+    pub grad: &'a mut [f64],
+    elem: usize,
+    /// Total energy of the elements seen.
+    pub energy: f64,
+}
+
+impl<'a> Assembler<'a> {
+    /// Zeroes `values` and `grad` and starts a fill.
+    pub fn new(pat: &'a Pattern, values: &'a mut [f64], grad: &'a mut [f64]) -> Assembler<'a> {
+        values.fill(0.0);
+        grad.fill(0.0);
+        Assembler {
+            pat,
+            values,
+            grad,
+            elem: 0,
+            energy: 0.0,
+        }
+    }
+}
+
+impl ElementSink for Assembler<'_> {
+    #[inline]
+    fn add(&mut self, verts: &[usize], energy: f64, grad: &[f64], hess: Option<&[f64]>) {
+        self.energy += energy;
+        for (a, &v) in verts.iter().enumerate() {
+            let d = self.pat.dof[v];
+            if d != usize::MAX {
+                for c in 0..3 {
+                    self.grad[d + c] += grad[3 * a + c];
+                }
+            }
+        }
+        if verts.len() >= 3 {
+            let k = self.elem;
+            self.elem += 1;
+            debug_assert!(self.pat.elem_verts[k][..verts.len()] == *verts);
+            if let Some(h) = hess {
+                let slots = &self.pat.slots[self.pat.elem_start[k]..self.pat.elem_start[k + 1]];
+                for (s, &hv) in slots.iter().zip(h) {
+                    if *s != SKIP {
+                        self.values[*s as usize] += hv;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// `y = A x` for the symmetric matrix stored as its lower triangle in `pat` / `values`.
+pub fn sym_matvec(pat: &Pattern, values: &[f64], x: &[f64], y: &mut [f64]) {
+    y.fill(0.0);
+    for j in 0..pat.n {
+        let xj = x[j];
+        let mut acc = 0.0;
+        for p in pat.col_ptr[j]..pat.col_ptr[j + 1] {
+            let i = pat.row_idx[p];
+            let a = values[p];
+            if i == j {
+                acc += a * xj;
+            } else {
+                y[i] += a * xj;
+                acc += a * x[i];
+            }
+        }
+        y[j] += acc;
+    }
+}

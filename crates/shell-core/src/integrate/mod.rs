@@ -1,0 +1,12 @@
+//! Time integration: implicit methods as minimisation of an incremental potential (Newton
+//! with Armijo backtracking, one loop shared by all), explicit baselines, and the step driver
+//! that rejects diverging sub-steps and adapts the sub-step length.
+
+mod explicit;
+mod newton;
+mod params;
+mod step;
+
+pub use newton::{NewtonReport, Objective};
+pub use params::{Damping, Integrator, SolverParams};
+pub use step::{settle, step, SettleReport, StepError, Workspace, SETTLE_RESIDUAL, SETTLE_SPEED};

@@ -1,0 +1,150 @@
+//! Solver parameters: integrator, damping, tolerances, sub-step control.
+
+use crate::linsolve::LinearOptions;
+
+/// The time integrator.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Integrator {
+    /// Backward (implicit) Euler as minimisation of `½‖x − x̃‖²_M / h² + W(x)`: robust, damps
+    /// high frequencies numerically. The default.
+    BackwardEuler,
+    /// Newmark (β, γ), implicit, solved by Newton: the paper's integrator. β = 1/4, γ = 1/2 is
+    /// the average-acceleration rule (no numerical damping); γ > 1/2 damps.
+    Newmark {
+        /// β ∈ (0, 1/2].
+        beta: f64,
+        /// γ ∈ [1/2, 1].
+        gamma: f64,
+    },
+    /// The equilibrium under pins and loads (no inertia): minimises `W(x)` each step.
+    QuasiStatic,
+    /// Explicit (forward) Euler: a baseline that fails above its critical step.
+    ExplicitEuler,
+    /// Symplectic (semi-implicit) Euler: the explicit baseline with bounded energy error.
+    SymplecticEuler,
+}
+
+impl Integrator {
+    /// Average-acceleration Newmark (β = 1/4, γ = 1/2).
+    pub const NEWMARK: Integrator = Integrator::Newmark { beta: 0.25, gamma: 0.5 };
+    /// Damped Newmark (γ = 0.6, β = (γ + 1/2)²/4, the usual choice that keeps it
+    /// unconditionally stable).
+    pub const NEWMARK_DAMPED: Integrator = Integrator::Newmark { beta: 0.3025, gamma: 0.6 };
+
+    /// Parses a name: `backward-euler`, `newmark`, `newmark-damped`, `quasi-static`,
+    /// `explicit-euler`, `symplectic-euler`.
+    ///
+    /// # Errors
+    /// A message listing the known names.
+    pub fn from_name(name: &str) -> Result<Integrator, String> {
+        Ok(match name {
+            "backward-euler" => Integrator::BackwardEuler,
+            "newmark" => Integrator::NEWMARK,
+            "newmark-damped" => Integrator::NEWMARK_DAMPED,
+            "quasi-static" => Integrator::QuasiStatic,
+            "explicit-euler" => Integrator::ExplicitEuler,
+            "symplectic-euler" => Integrator::SymplecticEuler,
+            other => {
+                return Err(format!(
+                    "unknown integrator \"{other}\"; known: backward-euler, newmark, newmark-damped, quasi-static, explicit-euler, symplectic-euler"
+                ))
+            }
+        })
+    }
+
+    /// The name [`Integrator::from_name`] reads.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Integrator::BackwardEuler => "backward-euler",
+            Integrator::Newmark { gamma, .. } if *gamma > 0.5 => "newmark-damped",
+            Integrator::Newmark { .. } => "newmark",
+            Integrator::QuasiStatic => "quasi-static",
+            Integrator::ExplicitEuler => "explicit-euler",
+            Integrator::SymplecticEuler => "symplectic-euler",
+        }
+    }
+
+    /// True for the explicit baselines.
+    pub fn is_explicit(&self) -> bool {
+        matches!(self, Integrator::ExplicitEuler | Integrator::SymplecticEuler)
+    }
+}
+
+/// Rayleigh damping `C = α M + β K`.
+#[derive(Copy, Clone, Debug, PartialEq, Default)]
+pub struct Damping {
+    /// Mass-proportional coefficient α (1/s).
+    pub mass: f64,
+    /// Stiffness-proportional coefficient β (s); K is the Hessian at the start of the step.
+    /// Implicit integrators only.
+    pub stiffness: f64,
+}
+
+/// Everything the step driver needs besides the model and state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverParams {
+    /// The integrator.
+    pub integrator: Integrator,
+    /// Rayleigh damping.
+    pub damping: Damping,
+    /// Newton iterations allowed per sub-step before it is rejected.
+    pub max_newton_iterations: usize,
+    /// Newton converges when no free vertex moves by more than this fraction of the mean
+    /// rest edge length in an iteration.
+    pub step_tolerance: f64,
+    /// Halve the sub-step on failure and grow it back after easy steps. Default on for the
+    /// implicit integrators; the explicit baselines run at the given dt and report divergence.
+    pub adaptive: bool,
+    /// Smallest sub-step, as a fraction of the requested dt, before giving up.
+    pub min_substep_fraction: f64,
+    /// A sub-step whose elastic + kinetic energy grows by more than this factor (beyond the
+    /// work of loads and rest-angle changes) is a blow-up.
+    pub blowup_factor: f64,
+    /// The linear solver.
+    pub linear: LinearOptions,
+}
+
+impl SolverParams {
+    /// Defaults for an integrator.
+    pub fn new(integrator: Integrator) -> SolverParams {
+        SolverParams {
+            integrator,
+            damping: Damping::default(),
+            max_newton_iterations: 40,
+            step_tolerance: 1e-6,
+            adaptive: !integrator.is_explicit(),
+            min_substep_fraction: 1.0 / 1024.0,
+            blowup_factor: 100.0,
+            linear: LinearOptions::default(),
+        }
+    }
+
+    /// Checks ranges.
+    ///
+    /// # Errors
+    /// A message naming the bad parameter.
+    pub fn validate(&self) -> Result<(), String> {
+        if let Integrator::Newmark { beta, gamma } = self.integrator {
+            if !(beta > 0.0 && beta <= 0.5 && (0.5..=1.0).contains(&gamma)) {
+                return Err(format!("Newmark needs 0 < β ≤ 1/2 and 1/2 ≤ γ ≤ 1, got β = {beta}, γ = {gamma}"));
+            }
+        }
+        let d = &self.damping;
+        if !(d.mass >= 0.0 && d.stiffness >= 0.0 && d.mass.is_finite() && d.stiffness.is_finite()) {
+            return Err(format!("damping must be finite and non-negative, got α = {}, β = {}", d.mass, d.stiffness));
+        }
+        if self.max_newton_iterations == 0 {
+            return Err("max_newton_iterations must be at least 1".into());
+        }
+        if !(self.step_tolerance > 0.0 && self.min_substep_fraction > 0.0 && self.min_substep_fraction <= 1.0 && self.blowup_factor > 1.0) {
+            return Err("tolerances must be positive (min_substep_fraction ≤ 1, blowup_factor > 1)".into());
+        }
+        Ok(())
+    }
+}
+
+impl Default for SolverParams {
+    fn default() -> Self {
+        SolverParams::new(Integrator::BackwardEuler)
+    }
+}

@@ -1,0 +1,411 @@
+//! The step driver: advances a state by dt in one or more sub-steps, rejecting any sub-step
+//! that diverges (NaN, Newton failure, energy blow-up), halving and retrying, growing the
+//! sub-step back after easy steps, and giving up with a clear error below a minimum.
+
+use super::explicit::explicit_substep;
+use super::newton::{minimize, Buffers, NoLimit, Objective};
+use super::params::{Integrator, SolverParams};
+use crate::assembly::{Assembler, Pattern};
+use crate::constraints::Pins;
+use crate::diagnostics::StepDiagnostics;
+use crate::linsolve::LinearSolver;
+use crate::schedule::Schedule;
+use crate::{GradientSink, ShellModel, State, Vec3};
+
+/// Why a step could not be taken.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum StepError {
+    /// The simulation diverged and halving the sub-step did not help (or adaptivity is off).
+    #[error("simulation diverged at t = {t:.6} s with sub-step {substep:.3e} s: {reason}")]
+    Diverged {
+        /// Time of the last good state.
+        t: f64,
+        /// The last sub-step tried.
+        substep: f64,
+        /// What went wrong.
+        reason: String,
+    },
+    /// Bad parameters or inputs.
+    #[error("{0}")]
+    Invalid(String),
+}
+
+/// Everything the driver keeps between steps: the sparsity pattern and symbolic
+/// factorisation (rebuilt only when the elements or pins change), numeric buffers, and the
+/// adaptive sub-step.
+#[derive(Default)]
+pub struct Workspace {
+    pattern: Option<Pattern>,
+    pinned: Vec<bool>,
+    solver: Option<LinearSolver>,
+    buffers: Option<Buffers>,
+    masses: Vec<f64>,
+    substep: Option<f64>,
+    /// Patterns built so far (each new topology or pin set builds one).
+    pub patterns_built: usize,
+}
+
+impl Workspace {
+    /// An empty workspace.
+    pub fn new() -> Workspace {
+        Workspace::default()
+    }
+
+    /// Drops the pattern (call after surgery; the driver also notices by itself).
+    pub fn invalidate(&mut self) {
+        self.pattern = None;
+        self.solver = None;
+        self.buffers = None;
+    }
+
+    fn prepare(&mut self, model: &ShellModel, pins: &Pins, x: &[Vec3]) -> Result<(), StepError> {
+        let n = model.n_vertices();
+        let pinned: Vec<bool> = (0..n).map(|v| pins.is_pinned(v)).collect();
+        let fresh = match &self.pattern {
+            Some(p) => p.dof.len() == n && pinned == self.pinned && p.matches(model),
+            None => false,
+        };
+        if !fresh {
+            let (dof, nd) = pins.dof_map(n);
+            let pat = Pattern::new(model, x, dof, nd).map_err(|e| StepError::Invalid(e.to_string()))?;
+            let solver = LinearSolver::new(&pat).map_err(|e| StepError::Invalid(e.0))?;
+            self.buffers = Some(Buffers::new(&pat, n));
+            self.pattern = Some(pat);
+            self.solver = Some(solver);
+            self.pinned = pinned;
+            self.patterns_built += 1;
+        }
+        self.masses = model.lumped_masses();
+        Ok(())
+    }
+}
+
+/// Advances `state` by `dt`: applies the rest-angle `schedule`, holds `pins`, integrates with
+/// `params`. Returns the step's diagnostics.
+///
+/// On error the state is the last good one (never NaN) and the rest angles match its time.
+///
+/// # Errors
+/// [`StepError::Diverged`] when a sub-step fails at the minimum sub-step (or at all, with
+/// adaptivity off); [`StepError::Invalid`] for bad parameters, a non-positive dt, or a state
+/// whose size does not match the model.
+pub fn step(
+    params: &SolverParams,
+    model: &mut ShellModel,
+    state: &mut State,
+    pins: &Pins,
+    schedule: &Schedule,
+    dt: f64,
+    ws: &mut Workspace,
+) -> Result<StepDiagnostics, StepError> {
+    params.validate().map_err(StepError::Invalid)?;
+    if !(dt > 0.0 && dt.is_finite()) {
+        return Err(StepError::Invalid(format!("time step {dt} must be positive and finite")));
+    }
+    if state.len() != model.n_vertices() || pins.len() > model.n_vertices() && pins.count() > 0 && (model.n_vertices()..pins.len()).any(|v| pins.is_pinned(v)) {
+        return Err(StepError::Invalid(format!(
+            "state has {} vertices, pins {}, the model {}",
+            state.len(),
+            pins.len(),
+            model.n_vertices()
+        )));
+    }
+    if !state.is_finite() {
+        return Err(StepError::Invalid("the state holds NaN or infinite values".into()));
+    }
+    ws.prepare(model, pins, &state.x)?;
+    let t_end = state.t + dt;
+    let min_h = dt * params.min_substep_fraction;
+    let mut h = ws.substep.unwrap_or(dt).min(dt);
+    let mut diag = StepDiagnostics {
+        dt,
+        min_substep: f64::INFINITY,
+        ..StepDiagnostics::default()
+    };
+    let stats0 = ws.solver.as_ref().map(|s| s.stats).unwrap_or_default();
+    let floor = 1e-6 * model.material().bending_stiffness();
+    while state.t < t_end - 1e-12 * dt {
+        h = h.min(t_end - state.t);
+        let saved = state.clone();
+        let outcome = substep(params, model, state, pins, schedule, h, ws, floor);
+        match outcome {
+            Ok(iters) => {
+                diag.substeps += 1;
+                diag.min_substep = diag.min_substep.min(h);
+                diag.newton_iterations += iters.0;
+                diag.line_search_steps += iters.1;
+                diag.assembly_seconds += iters.3;
+                if params.adaptive && iters.0 <= 4 {
+                    h = (2.0 * h).min(dt);
+                }
+            }
+            Err(reason) => {
+                *state = saved;
+                diag.rejected += 1;
+                let _ = schedule.apply(model, state.t);
+                if !params.adaptive || h / 2.0 < min_h {
+                    return Err(StepError::Diverged {
+                        t: state.t,
+                        substep: h,
+                        reason,
+                    });
+                }
+                h /= 2.0;
+            }
+        }
+    }
+    state.t = t_end;
+    ws.substep = Some(h);
+    let stats = ws.solver.as_ref().map(|s| s.stats).unwrap_or_default();
+    diag.factorizations = stats.factorizations - stats0.factorizations;
+    diag.cg_iterations = stats.cg_iterations - stats0.cg_iterations;
+    diag.regularized = stats.regularized - stats0.regularized;
+    diag.factor_seconds = stats.factor_seconds - stats0.factor_seconds;
+    diag.solve_seconds = stats.solve_seconds - stats0.solve_seconds;
+    diag.t = state.t;
+    let mut g = GradientSink::new(state.len());
+    diag.energy = model.eval(&state.x, false, &mut g).map_err(|e| StepError::Invalid(e.to_string()))?;
+    // The physical residual: net force per mass on free vertices.
+    diag.residual = (0..state.len())
+        .filter(|&v| !pins.is_pinned(v))
+        .map(|v| Vec3::new(g.grad[3 * v], g.grad[3 * v + 1], g.grad[3 * v + 2]).norm() / ws.masses[v])
+        .fold(0.0, f64::max);
+    diag.kinetic = state.kinetic_energy(&ws.masses);
+    Ok(diag)
+}
+
+/// Elastic + kinetic energy, and the potential of loads.
+fn energies(model: &ShellModel, state: &State, masses: &[f64]) -> (f64, f64) {
+    match model.energy(&state.x) {
+        Ok(e) => (e.stretch + e.bend + e.crease + state.kinetic_energy(masses), e.gravity + e.external),
+        Err(_) => (f64::NAN, f64::NAN),
+    }
+}
+
+/// One sub-step; returns (Newton iterations, backtracks, residual, assembly seconds).
+#[allow(clippy::too_many_arguments)]
+fn substep(
+    params: &SolverParams,
+    model: &mut ShellModel,
+    state: &mut State,
+    pins: &Pins,
+    schedule: &Schedule,
+    h: f64,
+    ws: &mut Workspace,
+    floor: f64,
+) -> Result<(usize, usize, f64, f64), String> {
+    let t1 = state.t + h;
+    // Rest angles of the step's end: what the implicit methods solve for. Their work on the
+    // sheet shows up as elastic energy at the old positions.
+    schedule.apply(model, t1).map_err(|e| e.to_string())?;
+    let masses = ws.masses.clone();
+    let (e0, v0) = energies(model, state, &masses);
+    let out = match params.integrator {
+        Integrator::ExplicitEuler | Integrator::SymplecticEuler => {
+            explicit_substep(model, &masses, pins, state, h, params.damping.mass, params.integrator == Integrator::SymplecticEuler)
+                .map_err(|e| e.to_string())?;
+            (1, 0, 0.0, 0.0)
+        }
+        _ => implicit_substep(params, model, state, pins, h, ws)?,
+    };
+    state.t = t1;
+    if !state.is_finite() {
+        return Err("the state became NaN or infinite".into());
+    }
+    let (e1, v1) = energies(model, state, &masses);
+    if !e1.is_finite() {
+        return Err(format!("energy is {e1} after the sub-step"));
+    }
+    // Loads can release energy (falling under gravity); allow that plus the blow-up factor.
+    let released = (v0 - v1).max(0.0);
+    if e1 > params.blowup_factor * (e0 + released) + floor {
+        return Err(format!(
+            "energy grew from {e0:.3e} J to {e1:.3e} J in one sub-step (blow-up)"
+        ));
+    }
+    Ok(out)
+}
+
+fn implicit_substep(
+    params: &SolverParams,
+    model: &ShellModel,
+    state: &mut State,
+    pins: &Pins,
+    h: f64,
+    ws: &mut Workspace,
+) -> Result<(usize, usize, f64, f64), String> {
+    let n = state.len();
+    let pat = ws.pattern.as_ref().expect("prepared");
+    let solver = ws.solver.as_mut().expect("prepared");
+    let buf = ws.buffers.as_mut().expect("prepared");
+    let masses = &ws.masses;
+    let d = params.damping;
+    let (inertia, x_hat, mass_damping, stiffness_damping, x_bar): (f64, Vec<Vec3>, f64, f64, Vec<Vec3>) = match params.integrator {
+        Integrator::BackwardEuler => {
+            let xh: Vec<Vec3> = (0..n).map(|v| state.x[v] + h * state.v[v]).collect();
+            (1.0 / (h * h), xh, d.mass / h, d.stiffness / h, state.x.clone())
+        }
+        Integrator::Newmark { beta, gamma } => {
+            let xh: Vec<Vec3> = (0..n).map(|v| state.x[v] + h * state.v[v] + h * h * (0.5 - beta) * state.a[v]).collect();
+            let xb: Vec<Vec3> = (0..n)
+                .map(|v| {
+                    let vstar = state.v[v] + h * (1.0 - gamma) * state.a[v];
+                    xh[v] - (beta * h / gamma) * vstar
+                })
+                .collect();
+            let c = gamma / (beta * h);
+            (1.0 / (beta * h * h), xh, d.mass * c, d.stiffness * c, xb)
+        }
+        Integrator::QuasiStatic => (0.0, state.x.clone(), 0.0, 0.0, state.x.clone()),
+        _ => unreachable!("explicit handled by the caller"),
+    };
+    // K₀: the Hessian at the step's start, for stiffness damping.
+    let k0 = if stiffness_damping > 0.0 {
+        let mut vals = vec![0.0; pat.nnz()];
+        let mut g = vec![0.0; pat.n];
+        let mut asm = Assembler::new(pat, &mut vals, &mut g);
+        model.eval(&state.x, true, &mut asm).map_err(|e| e.to_string())?;
+        Some(vals)
+    } else {
+        None
+    };
+    let obj = Objective {
+        inertia,
+        x_hat: &x_hat,
+        mass_damping,
+        stiffness_damping,
+        x_bar: &x_bar,
+        k0: k0.as_deref(),
+    };
+    let x_old = state.x.clone();
+    // Start from the inertial prediction (static: the current shape); pins at their targets.
+    let mut x = if params.integrator == Integrator::QuasiStatic { state.x.clone() } else { x_hat.clone() };
+    for (v, xv) in x.iter_mut().enumerate() {
+        if let Some(t) = pins.target(v) {
+            *xv = t;
+        }
+    }
+    let scale = mean_rest_edge(model);
+    let rep = minimize(
+        model,
+        &obj,
+        masses,
+        &mut x,
+        pat,
+        solver,
+        buf,
+        &params.linear,
+        params.max_newton_iterations,
+        params.step_tolerance * scale,
+        &mut NoLimit,
+    )
+    .map_err(|f| f.to_string())?;
+    // Velocities and accelerations from the new positions.
+    for v in 0..n {
+        let (vn, an) = match params.integrator {
+            Integrator::BackwardEuler => {
+                let vn = (x[v] - x_old[v]) / h;
+                (vn, (vn - state.v[v]) / h)
+            }
+            Integrator::Newmark { beta, gamma } => {
+                let an = (x[v] - x_hat[v]) / (beta * h * h);
+                (state.v[v] + h * ((1.0 - gamma) * state.a[v] + gamma * an), an)
+            }
+            _ => (Vec3::zeros(), Vec3::zeros()),
+        };
+        if pins.is_pinned(v) {
+            state.v[v] = if params.integrator == Integrator::QuasiStatic { Vec3::zeros() } else { (x[v] - x_old[v]) / h };
+            state.a[v] = Vec3::zeros();
+        } else {
+            state.v[v] = vn;
+            state.a[v] = an;
+        }
+    }
+    state.x = x;
+    Ok((rep.iterations, rep.backtracks, rep.residual, rep.assembly_seconds))
+}
+
+/// Mean rest edge length of the model's faces (the length scale of tolerances).
+pub(crate) fn mean_rest_edge(model: &ShellModel) -> f64 {
+    let rp = model.rest_positions();
+    let (mut s, mut k) = (0.0, 0usize);
+    for f in model.faces() {
+        for i in 0..3 {
+            s += (rp[f[i]] - rp[f[(i + 1) % 3]]).norm();
+            k += 1;
+        }
+    }
+    if k == 0 {
+        1.0
+    } else {
+        s / k as f64
+    }
+}
+
+/// [`settle`]'s speed limit, in sheet diagonals per second.
+pub const SETTLE_SPEED: f64 = 1e-3;
+/// [`settle`]'s limit on the net force per mass of a free vertex (m/s²).
+pub const SETTLE_RESIDUAL: f64 = 1e-3;
+
+/// What [`settle`] found.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SettleReport {
+    /// True when the equilibrium test passed (else the duration ran out).
+    pub settled: bool,
+    /// Simulated time spent (s).
+    pub time: f64,
+    /// Steps taken.
+    pub steps: usize,
+    /// Diagnostics of the last step.
+    pub last: StepDiagnostics,
+}
+
+/// Steps until equilibrium or until `max_time` has passed. Equilibrium: the schedule has
+/// finished, every vertex is slower than [`SETTLE_SPEED`] sheet diagonals per second, and the
+/// largest net force per mass on a free vertex is below [`SETTLE_RESIDUAL`] (m/s²; gravity is
+/// 9.81). The `on_step` callback sees every step (recording).
+///
+/// # Errors
+/// As [`step`].
+#[allow(clippy::too_many_arguments)]
+pub fn settle(
+    params: &SolverParams,
+    model: &mut ShellModel,
+    state: &mut State,
+    pins: &Pins,
+    schedule: &Schedule,
+    dt: f64,
+    max_time: f64,
+    ws: &mut Workspace,
+    mut on_step: impl FnMut(&State, &StepDiagnostics),
+) -> Result<SettleReport, StepError> {
+    let rp = model.rest_positions();
+    let (lo, hi) = rp.iter().fold((Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let size = (hi - lo).norm().max(f64::MIN_POSITIVE);
+    let t0 = state.t;
+    let mut steps = 0;
+    let mut last = StepDiagnostics::default();
+    while state.t - t0 < max_time - 1e-12 * dt {
+        let h = dt.min(max_time - (state.t - t0));
+        last = step(params, model, state, pins, schedule, h, ws)?;
+        steps += 1;
+        on_step(state, &last);
+        let vmax = state.v.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        let done = state.t >= schedule.end_time();
+        let still = params.integrator == Integrator::QuasiStatic || vmax < SETTLE_SPEED * size;
+        if done && still && last.residual < SETTLE_RESIDUAL {
+            return Ok(SettleReport {
+                settled: true,
+                time: state.t - t0,
+                steps,
+                last,
+            });
+        }
+    }
+    Ok(SettleReport {
+        settled: false,
+        time: state.t - t0,
+        steps,
+        last,
+    })
+}
