@@ -242,3 +242,48 @@ fn pins_hold_bitwise() {
         assert!(state.x.iter().any(|p| p.z != 0.0), "{integ:?}: nothing moved");
     }
 }
+
+/// Tip deflection and shortening (over L) of a strip clamped by two rows of vertices and
+/// bent by its own weight with w = qL³/(D b) = 1, for `n` elements along L.
+fn cantilever(n: usize) -> (f64, f64) {
+    let mat = Material::preset("kami").unwrap();
+    let g = 9.81;
+    let l = (mat.bending_stiffness() / (mat.mass_per_area() * g)).cbrt();
+    let h = l / n as f64;
+    let mesh = sheet(l + h, l / 4.0, h);
+    let opts = ModelOptions {
+        gravity: Some(Vec3::new(0.0, 0.0, -g)),
+        ..ModelOptions::default()
+    };
+    let mut model = ShellModel::new(&mesh, &mat, &opts).unwrap();
+    let mut state = State::flat(&mesh);
+    // The clamp: the columns at x = 0, h/2 and h, so the free length starts at x = h.
+    let pins = pin_where(&mesh, &state, |p| p[0] <= h + 1e-12);
+    let mut params = SolverParams::new(Integrator::QuasiStatic);
+    params.max_newton_iterations = 300;
+    let mut ws = Workspace::new();
+    let rep = shell_core::settle(&params, &mut model, &mut state, &pins, &Schedule::new(), 1.0, 5.0, &mut ws, |_, _| {}).unwrap();
+    assert!(rep.settled, "n = {n}: not settled, residual {}", rep.last.residual);
+    let tip: Vec<usize> = mesh.vertices().filter(|&v| (mesh.uv(v)[0] - (l + h)).abs() < 1e-12).map(|v| v.idx()).collect();
+    let z = tip.iter().map(|&v| state.x[v].z).sum::<f64>() / tip.len() as f64;
+    let x = tip.iter().map(|&v| state.x[v].x).sum::<f64>() / tip.len() as f64;
+    (-z / l, (l - (x - h)) / l)
+}
+
+#[test]
+fn cantilever_under_self_weight_converges_to_the_elastica() {
+    // Inextensible elastica, w = 1: deflection 0.12347 L, shortening 0.00875 L.
+    let (d_ref, s_ref) = (0.12347, 0.00875);
+    let results: Vec<(usize, f64, f64)> = [8usize, 16, 24].iter().map(|&n| {
+        let (d, s) = cantilever(n);
+        (n, d, s)
+    }).collect();
+    for (n, d, s) in &results {
+        eprintln!("cantilever n = {n}: deflection/L {d:.5} (ref {d_ref}), shortening/L {s:.5} (ref {s_ref})");
+    }
+    let err = |d: f64| (d - d_ref).abs() / d_ref;
+    let (first, last) = (results[0], results[results.len() - 1]);
+    assert!(err(last.1) < err(first.1), "no convergence: {results:?}");
+    assert!(err(last.1) < 0.05, "finest mesh deflection off by {:.1}%", 100.0 * err(last.1));
+    assert!((last.2 - s_ref).abs() / s_ref < 0.15, "finest mesh shortening {} vs {s_ref}", last.2);
+}

@@ -1,0 +1,584 @@
+//! The assembled model: rest data of every element of a sheet, and its evaluation.
+
+use fold_mesh::{EdgeKind, Hinge, Mesh};
+
+use crate::energy::{
+    crease::CreaseModel,
+    gravity::{gravity_energy, lumped_masses, point_force_energy},
+    hinge::{
+        bending_coefficient, dihedral_angle, hinge_energy, hinge_energy_only, AngleParam,
+        HingeParams, Mat12, Vec12,
+    },
+    membrane::{membrane_kernel, FaceRest, Mat9, MembraneModel, MembraneParams, Vec9},
+};
+use crate::sink::{ElementSink, GradientSink};
+use crate::{CoreError, Element, Material, Vec3};
+
+/// Options of [`ShellModel::new`].
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct ModelOptions {
+    /// Membrane energy density (default St. Venant–Kirchhoff).
+    pub membrane: MembraneModel,
+    /// Angle parametrisation every hinge starts with (default θ); per hinge:
+    /// [`ShellModel::set_angle_param`].
+    pub angle_param: AngleParam,
+    /// Stiffness of crease edges (default: torsional, `κ = D / 5 mm`).
+    pub crease: CreaseModel,
+    /// Gravitational acceleration (m/s², e.g. `(0, 0, −9.81)`); `None` (the default) is off.
+    pub gravity: Option<Vec3>,
+    /// Point forces `(vertex, force in N)`.
+    pub point_forces: Vec<(usize, Vec3)>,
+}
+
+/// The energy of a configuration by kind, in joules.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct EnergyBreakdown {
+    /// Membrane (stretching and shearing).
+    pub stretch: f64,
+    /// Bending of plain hinges.
+    pub bend: f64,
+    /// Crease hinges.
+    pub crease: f64,
+    /// Gravity, `−Σ m_v g·x_v`.
+    pub gravity: f64,
+    /// Point forces, `−Σ f·x_v`.
+    pub external: f64,
+}
+
+impl EnergyBreakdown {
+    /// The sum of all terms (`+∞` at a barrier).
+    pub fn total(&self) -> f64 {
+        self.stretch + self.bend + self.crease + self.gravity + self.external
+    }
+}
+
+/// Rest data of every element of a sheet, built from a [`fold_mesh::Mesh`] and a
+/// [`Material`]: membrane triangles on the flat material coordinates, one hinge per interior
+/// edge (plain edges bend with `k = D/6`, crease edges follow the [`CreaseModel`]), lumped
+/// masses and loads.
+///
+/// Rest angles start at 0 (the sheet is flat at rest); fold schedules ramp them with
+/// [`ShellModel::set_rest_angle`] towards the creases' targets
+/// ([`ShellModel::crease_target_angles`]).
+#[derive(Clone, Debug)]
+pub struct ShellModel {
+    material: Material,
+    membrane_model: MembraneModel,
+    membrane_params: MembraneParams,
+    rest_positions: Vec<Vec3>,
+    face_verts: Vec<[usize; 3]>,
+    face_rest: Vec<FaceRest>,
+    hinges: Vec<Hinge>,
+    hinge_verts: Vec<[usize; 4]>,
+    hinge_params: Vec<HingeParams>,
+    rest_angles: Vec<f64>,
+    is_crease: Vec<bool>,
+    masses: Vec<f64>,
+    gravity: Option<Vec3>,
+    point_forces: Vec<(usize, Vec3)>,
+}
+
+fn finite3(v: &Vec3) -> bool {
+    v.x.is_finite() && v.y.is_finite() && v.z.is_finite()
+}
+
+impl ShellModel {
+    /// Builds the rest data of `mesh` in `material`.
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidOption`] for a bad crease parameter, a non-finite gravity, or a
+    /// point force on a missing vertex or with a non-finite value;
+    /// [`CoreError::InvalidMesh`] for a rest triangle without positive area.
+    pub fn new(
+        mesh: &Mesh,
+        material: &Material,
+        opts: &ModelOptions,
+    ) -> Result<ShellModel, CoreError> {
+        opts.crease.validate()?;
+        let n = mesh.n_vertices();
+        if let Some(g) = &opts.gravity {
+            if !finite3(g) {
+                return Err(CoreError::InvalidOption(format!(
+                    "gravity {g:?} is not finite"
+                )));
+            }
+        }
+        for (i, (v, f)) in opts.point_forces.iter().enumerate() {
+            if *v >= n {
+                return Err(CoreError::InvalidOption(format!(
+                    "point force {i} acts on vertex {v}, but the mesh has {n} vertices"
+                )));
+            }
+            if !finite3(f) {
+                return Err(CoreError::InvalidOption(format!(
+                    "point force {i} {f:?} is not finite"
+                )));
+            }
+        }
+        let uv = mesh.uvs();
+        let rest_positions: Vec<Vec3> = uv.iter().map(|p| Vec3::new(p[0], p[1], 0.0)).collect();
+        let mut face_verts = Vec::with_capacity(mesh.n_faces());
+        let mut face_rest = Vec::with_capacity(mesh.n_faces());
+        for f in mesh.faces() {
+            let v = mesh.face_vertices(f).map(|v| v.idx());
+            let r = FaceRest::new(v.map(|i| uv[i])).ok_or_else(|| {
+                CoreError::InvalidMesh(format!("face {} {v:?} has no positive rest area", f.0))
+            })?;
+            face_verts.push(v);
+            face_rest.push(r);
+        }
+        let d = material.bending_stiffness();
+        let hinges = mesh.hinges();
+        let mut hinge_verts = Vec::with_capacity(hinges.len());
+        let mut hinge_params = Vec::with_capacity(hinges.len());
+        let mut is_crease = Vec::with_capacity(hinges.len());
+        for h in &hinges {
+            let l = mesh.edge_length(h.edge);
+            let a1 = face_rest[h.faces[0].idx()].area;
+            let a2 = face_rest[h.faces[1].idx()].area;
+            let crease = h.kind.is_crease();
+            let c = if crease {
+                opts.crease.coefficient(material, l, a1, a2)
+            } else {
+                bending_coefficient(d, l, a1, a2)
+            };
+            let p = HingeParams::new(c, 0.0, opts.angle_param).map_err(|why| {
+                CoreError::InvalidMesh(format!("hinge on edge {}: {why}", h.edge))
+            })?;
+            hinge_verts.push(h.verts.map(|v| v.idx()));
+            hinge_params.push(p);
+            is_crease.push(crease);
+        }
+        let masses = lumped_masses(
+            n,
+            face_verts.iter().zip(&face_rest).map(|(v, r)| (*v, r.area)),
+            material.mass_per_area(),
+        );
+        Ok(ShellModel {
+            material: *material,
+            membrane_model: opts.membrane,
+            membrane_params: MembraneParams::from_material(material),
+            rest_positions,
+            face_verts,
+            face_rest,
+            rest_angles: vec![0.0; hinges.len()],
+            hinges,
+            hinge_verts,
+            hinge_params,
+            is_crease,
+            masses,
+            gravity: opts.gravity,
+            point_forces: opts.point_forces.clone(),
+        })
+    }
+
+    /// Number of vertices.
+    pub fn n_vertices(&self) -> usize {
+        self.rest_positions.len()
+    }
+    /// The material.
+    pub fn material(&self) -> &Material {
+        &self.material
+    }
+    /// The flat rest positions `(u, v, 0)`, a natural initial state.
+    pub fn rest_positions(&self) -> &[Vec3] {
+        &self.rest_positions
+    }
+    /// Vertices of every face, in mesh face order.
+    pub fn faces(&self) -> &[[usize; 3]] {
+        &self.face_verts
+    }
+    /// Rest data of every face.
+    pub fn face_rest(&self) -> &[FaceRest] {
+        &self.face_rest
+    }
+    /// Every hinge (interior edge), in fold_mesh's order; rest angles and parameters are
+    /// indexed like this.
+    pub fn hinges(&self) -> &[Hinge] {
+        &self.hinges
+    }
+    /// Energy parameters of hinge `i` (coefficient, rest angle, parametrisation).
+    pub fn hinge_params(&self, i: usize) -> &HingeParams {
+        &self.hinge_params[i]
+    }
+    /// True when hinge `i` is a crease edge.
+    pub fn is_crease(&self, i: usize) -> bool {
+        self.is_crease[i]
+    }
+    /// Per-hinge rest angle in radians (valley positive), indexed like [`ShellModel::hinges`].
+    pub fn rest_angles(&self) -> &[f64] {
+        &self.rest_angles
+    }
+
+    fn hinge_index(&self, i: usize) -> Result<(), CoreError> {
+        if i < self.hinges.len() {
+            Ok(())
+        } else {
+            Err(CoreError::NoSuchHinge {
+                index: i,
+                count: self.hinges.len(),
+            })
+        }
+    }
+
+    /// Sets the rest angle (radians, valley positive) of hinge `i`.
+    ///
+    /// # Errors
+    /// [`CoreError::NoSuchHinge`]; [`CoreError::InvalidRestAngle`] when the angle is not
+    /// finite, beyond ±180°, or at ±180° for a tan-form hinge.
+    pub fn set_rest_angle(&mut self, i: usize, radians: f64) -> Result<(), CoreError> {
+        self.hinge_index(i)?;
+        self.hinge_params[i]
+            .set_rest_angle(radians)
+            .map_err(|why| CoreError::InvalidRestAngle {
+                hinge: i,
+                radians,
+                why,
+            })?;
+        self.rest_angles[i] = radians;
+        Ok(())
+    }
+
+    /// The angle parametrisation of hinge `i`.
+    ///
+    /// # Panics
+    /// When `i` is out of range.
+    pub fn angle_param(&self, i: usize) -> AngleParam {
+        self.hinge_params[i].param()
+    }
+
+    /// Sets the angle parametrisation of hinge `i`.
+    ///
+    /// # Errors
+    /// [`CoreError::NoSuchHinge`]; [`CoreError::InvalidRestAngle`] when its rest angle does
+    /// not fit the new parametrisation (±180° for the tan form).
+    pub fn set_angle_param(&mut self, i: usize, param: AngleParam) -> Result<(), CoreError> {
+        self.hinge_index(i)?;
+        let radians = self.rest_angles[i];
+        self.hinge_params[i]
+            .set_param(param)
+            .map_err(|why| CoreError::InvalidRestAngle {
+                hinge: i,
+                radians,
+                why,
+            })
+    }
+
+    /// The creases' target fold angles in radians (valley positive), `None` for plain hinges.
+    pub fn crease_target_angles(&self) -> Vec<Option<f64>> {
+        self.hinges
+            .iter()
+            .map(|h| match h.kind {
+                EdgeKind::Crease(c) => Some(c.angle_deg.to_radians()),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// Lumped vertex masses `ρ t Σ Ā/3` (kg).
+    pub fn lumped_masses(&self) -> Vec<f64> {
+        self.masses.clone()
+    }
+
+    /// Gravitational acceleration, if on.
+    pub fn gravity(&self) -> Option<Vec3> {
+        self.gravity
+    }
+    /// Turns gravity on (`Some(g)`) or off.
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidOption`] when `g` is not finite.
+    pub fn set_gravity(&mut self, g: Option<Vec3>) -> Result<(), CoreError> {
+        if let Some(v) = &g {
+            if !finite3(v) {
+                return Err(CoreError::InvalidOption(format!(
+                    "gravity {v:?} is not finite"
+                )));
+            }
+        }
+        self.gravity = g;
+        Ok(())
+    }
+    /// The point forces.
+    pub fn point_forces(&self) -> &[(usize, Vec3)] {
+        &self.point_forces
+    }
+    /// Replaces the point forces.
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidOption`] for a missing vertex or a non-finite force (nothing is
+    /// changed then).
+    pub fn set_point_forces(&mut self, forces: Vec<(usize, Vec3)>) -> Result<(), CoreError> {
+        for (i, (v, f)) in forces.iter().enumerate() {
+            if *v >= self.n_vertices() || !finite3(f) {
+                return Err(CoreError::InvalidOption(format!(
+                    "point force {i} ({v}, {f:?}): vertex out of range or force not finite"
+                )));
+            }
+        }
+        self.point_forces = forces;
+        Ok(())
+    }
+
+    fn check_positions(&self, x: &[Vec3]) -> Result<(), CoreError> {
+        if x.len() != self.n_vertices() {
+            return Err(CoreError::PositionCount {
+                expected: self.n_vertices(),
+                got: x.len(),
+            });
+        }
+        if let Some(v) = x.iter().position(|p| !finite3(p)) {
+            return Err(CoreError::NonFinitePosition {
+                vertex: v,
+                x: x[v].x,
+                y: x[v].y,
+                z: x[v].z,
+            });
+        }
+        Ok(())
+    }
+
+    fn hinge_element(&self, i: usize) -> Element {
+        let verts = self.hinge_verts[i];
+        if self.is_crease[i] {
+            Element::Crease { index: i, verts }
+        } else {
+            Element::Hinge { index: i, verts }
+        }
+    }
+
+    /// Whether `energy` is acceptable for an element: finite, or `+∞` where `barrier` allows.
+    fn check_energy(energy: f64, barrier: bool, element: Element) -> Result<bool, CoreError> {
+        if energy.is_finite() {
+            Ok(false)
+        } else if barrier && energy == f64::INFINITY {
+            Ok(true)
+        } else {
+            Err(CoreError::NotFinite {
+                element,
+                what: "energy",
+            })
+        }
+    }
+
+    /// Evaluates all elements at positions `x` (one per vertex): calls `sink.add` for each
+    /// element with its global vertex indices, energy, gradient (vertex-major) and, when
+    /// `hessian` is true, its dense Hessian (column-major); loads pass `None` (zero Hessian).
+    ///
+    /// Order: faces, hinges (plain and crease, in [`ShellModel::hinges`] order), gravity per
+    /// vertex (when on, for vertices with mass), point forces. An element at a barrier
+    /// (tan-form hinge at ±180°, collapsed neo-Hookean face) is passed with energy `+∞` and
+    /// zero derivatives, and the breakdown's total is `+∞`.
+    ///
+    /// # Errors
+    /// [`CoreError::PositionCount`], [`CoreError::NonFinitePosition`];
+    /// [`CoreError::Degenerate`] for a hinge whose angle is undefined (zero-length edge or
+    /// zero-area face); [`CoreError::NotFinite`] naming the element when an energy or
+    /// derivative is NaN (or infinite other than at a barrier). The sink may have received
+    /// some elements before the error.
+    pub fn eval(
+        &self,
+        x: &[Vec3],
+        hessian: bool,
+        sink: &mut impl ElementSink,
+    ) -> Result<EnergyBreakdown, CoreError> {
+        self.check_positions(x)?;
+        let mut out = EnergyBreakdown::default();
+        let mut g9 = Vec9::zeros();
+        let mut h9 = Mat9::zeros();
+        let nh = self.membrane_model == MembraneModel::NeoHookean;
+        for (i, (v, rest)) in self.face_verts.iter().zip(&self.face_rest).enumerate() {
+            let xs = [x[v[0]], x[v[1]], x[v[2]]];
+            let e = membrane_kernel(
+                self.membrane_model,
+                rest,
+                &self.membrane_params,
+                &xs,
+                &mut g9,
+                hessian.then_some(&mut h9),
+            );
+            let element = || Element::Face {
+                index: i,
+                verts: *v,
+            };
+            let at_barrier = Self::check_energy(e, nh, element())?;
+            if !at_barrier {
+                check_derivs(g9.as_slice(), hessian.then(|| h9.as_slice()), element)?;
+            }
+            out.stretch += e;
+            sink.add(v, e, g9.as_slice(), hessian.then(|| h9.as_slice()));
+        }
+        let mut g12 = Vec12::zeros();
+        let mut h12 = Mat12::zeros();
+        for (i, (v, p)) in self.hinge_verts.iter().zip(&self.hinge_params).enumerate() {
+            let xs = [x[v[0]], x[v[1]], x[v[2]], x[v[3]]];
+            let e = hinge_energy(p, &xs, &mut g12, hessian.then_some(&mut h12)).map_err(|d| {
+                CoreError::Degenerate {
+                    element: self.hinge_element(i),
+                    why: d.as_str(),
+                }
+            })?;
+            let barrier = p.param() == AngleParam::Tan;
+            let at_barrier = Self::check_energy(e, barrier, self.hinge_element(i))?;
+            if !at_barrier {
+                check_derivs(g12.as_slice(), hessian.then(|| h12.as_slice()), || {
+                    self.hinge_element(i)
+                })?;
+            }
+            if self.is_crease[i] {
+                out.crease += e;
+            } else {
+                out.bend += e;
+            }
+            sink.add(v, e, g12.as_slice(), hessian.then(|| h12.as_slice()));
+        }
+        self.eval_loads(x, &mut out, Some(sink))?;
+        Ok(out)
+    }
+
+    fn eval_loads<S: ElementSink>(
+        &self,
+        x: &[Vec3],
+        out: &mut EnergyBreakdown,
+        mut sink: Option<&mut S>,
+    ) -> Result<(), CoreError> {
+        if let Some(g) = &self.gravity {
+            for (v, &m) in self.masses.iter().enumerate() {
+                if m == 0.0 {
+                    continue;
+                }
+                let (e, gr) = gravity_energy(m, g, &x[v]);
+                Self::check_energy(e, false, Element::Gravity { vertex: v })?;
+                out.gravity += e;
+                if let Some(s) = sink.as_deref_mut() {
+                    s.add(&[v], e, gr.as_slice(), None);
+                }
+            }
+        }
+        for (i, (v, f)) in self.point_forces.iter().enumerate() {
+            let (e, gr) = point_force_energy(f, &x[*v]);
+            Self::check_energy(
+                e,
+                false,
+                Element::PointForce {
+                    index: i,
+                    vertex: *v,
+                },
+            )?;
+            out.external += e;
+            if let Some(s) = sink.as_deref_mut() {
+                s.add(&[*v], e, gr.as_slice(), None);
+            }
+        }
+        Ok(())
+    }
+
+    /// The energy at `x`, without derivatives.
+    ///
+    /// # Errors
+    /// As [`ShellModel::eval`] (the same states are errors).
+    pub fn energy(&self, x: &[Vec3]) -> Result<EnergyBreakdown, CoreError> {
+        self.check_positions(x)?;
+        let mut out = EnergyBreakdown::default();
+        let nh = self.membrane_model == MembraneModel::NeoHookean;
+        let mut g9 = Vec9::zeros();
+        for (i, (v, rest)) in self.face_verts.iter().zip(&self.face_rest).enumerate() {
+            let xs = [x[v[0]], x[v[1]], x[v[2]]];
+            let e = match self.membrane_model {
+                MembraneModel::StVenantKirchhoff => {
+                    crate::energy::membrane::stvk_energy(rest, &self.membrane_params, &xs)
+                }
+                MembraneModel::NeoHookean => membrane_kernel(
+                    self.membrane_model,
+                    rest,
+                    &self.membrane_params,
+                    &xs,
+                    &mut g9,
+                    None,
+                ),
+            };
+            Self::check_energy(
+                e,
+                nh,
+                Element::Face {
+                    index: i,
+                    verts: *v,
+                },
+            )?;
+            out.stretch += e;
+        }
+        for (i, (v, p)) in self.hinge_verts.iter().zip(&self.hinge_params).enumerate() {
+            let xs = [x[v[0]], x[v[1]], x[v[2]], x[v[3]]];
+            let e = hinge_energy_only(p, &xs).map_err(|d| CoreError::Degenerate {
+                element: self.hinge_element(i),
+                why: d.as_str(),
+            })?;
+            Self::check_energy(e, p.param() == AngleParam::Tan, self.hinge_element(i))?;
+            if self.is_crease[i] {
+                out.crease += e;
+            } else {
+                out.bend += e;
+            }
+        }
+        self.eval_loads::<GradientSink>(x, &mut out, None)?;
+        Ok(out)
+    }
+
+    /// The energy and its gradient as a flat vector of length 3N (`[x0, y0, z0, x1, …]`).
+    ///
+    /// # Errors
+    /// As [`ShellModel::eval`].
+    pub fn gradient(&self, x: &[Vec3]) -> Result<(EnergyBreakdown, Vec<f64>), CoreError> {
+        let mut sink = GradientSink::new(self.n_vertices());
+        let e = self.eval(x, false, &mut sink)?;
+        Ok((e, sink.grad))
+    }
+
+    /// The current signed dihedral angle (radians, valley positive) of every hinge; 0 for a
+    /// hinge with a degenerate face (NaN positions give NaN: this does not validate `x`).
+    ///
+    /// # Panics
+    /// When `x` has fewer entries than the model has vertices.
+    pub fn angles(&self, x: &[Vec3]) -> Vec<f64> {
+        self.hinge_verts
+            .iter()
+            .map(|v| dihedral_angle(&[x[v[0]], x[v[1]], x[v[2]], x[v[3]]]))
+            .collect()
+    }
+}
+
+/// True when every value is finite: a branch-free OR over the exponent bits, which the
+/// compiler vectorises (a running sum would be a serial dependency chain).
+#[inline]
+fn all_finite(v: &[f64]) -> bool {
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
+    let mut bad = 0u64;
+    for x in v {
+        bad |= ((x.to_bits() & EXP) == EXP) as u64;
+    }
+    bad == 0
+}
+
+/// Checks that a gradient and (optional) Hessian are finite.
+#[inline]
+fn check_derivs(
+    grad: &[f64],
+    hess: Option<&[f64]>,
+    element: impl Fn() -> Element,
+) -> Result<(), CoreError> {
+    if !all_finite(grad) {
+        return Err(CoreError::NotFinite {
+            element: element(),
+            what: "gradient",
+        });
+    }
+    if let Some(h) = hess {
+        if !all_finite(h) {
+            return Err(CoreError::NotFinite {
+                element: element(),
+                what: "Hessian",
+            });
+        }
+    }
+    Ok(())
+}
