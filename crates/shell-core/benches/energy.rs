@@ -148,6 +148,7 @@ fn main() {
                         xs,
                         &mut g,
                         hess.then_some(&mut h),
+                        false,
                     );
                     acc += e + g[0] + h[(2, 5)];
                 }

@@ -48,13 +48,18 @@ impl Pattern {
     ///
     /// # Errors
     /// As [`ShellModel::eval`] at `x` (used only to enumerate the elements).
-    pub fn new(model: &ShellModel, x: &[Vec3], dof: Vec<usize>, n: usize) -> Result<Pattern, CoreError> {
+    pub fn new(
+        model: &ShellModel,
+        x: &[Vec3],
+        dof: Vec<usize>,
+        n: usize,
+    ) -> Result<Pattern, CoreError> {
         let mut rec = Recorder { elems: Vec::new() };
         model.eval(x, false, &mut rec)?;
         // Column sets (lower triangle) from vertex adjacency.
         let mut cols: Vec<Vec<usize>> = vec![Vec::new(); n];
-        for j in 0..n {
-            cols[j].push(j);
+        for (j, c) in cols.iter_mut().enumerate() {
+            c.push(j);
         }
         for e in &rec.elems {
             let k = e.iter().take_while(|&&v| v != usize::MAX).count();
@@ -206,9 +211,8 @@ pub fn sym_matvec(pat: &Pattern, values: &[f64], x: &[f64], y: &mut [f64]) {
     for j in 0..pat.n {
         let xj = x[j];
         let mut acc = 0.0;
-        for p in pat.col_ptr[j]..pat.col_ptr[j + 1] {
-            let i = pat.row_idx[p];
-            let a = values[p];
+        let range = pat.col_ptr[j]..pat.col_ptr[j + 1];
+        for (&i, &a) in pat.row_idx[range.clone()].iter().zip(&values[range]) {
             if i == j {
                 acc += a * xj;
             } else {

@@ -77,7 +77,7 @@ impl Pins {
 
     /// The free vertices' dof index (3 per vertex), `usize::MAX` for pinned ones, and the
     /// number of free dofs.
-    pub(crate) fn dof_map(&self, n: usize) -> (Vec<usize>, usize) {
+    pub fn dof_map(&self, n: usize) -> (Vec<usize>, usize) {
         let mut map = vec![usize::MAX; n];
         let mut k = 0;
         for (v, m) in map.iter_mut().enumerate() {

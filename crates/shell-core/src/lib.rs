@@ -38,12 +38,15 @@ mod state;
 pub use energy::{AngleParam, CreaseModel, MembraneModel};
 pub use error::{CoreError, Element};
 pub use material::{Material, PRESET_NAMES};
-pub use model::{EnergyBreakdown, ModelOptions, ShellModel};
+pub use model::{EnergyBreakdown, Hessian, ModelOptions, ShellModel};
 pub use sink::{DenseSink, ElementSink, GradientSink, NullSink, TripletSink};
 
 pub use constraints::Pins;
 pub use diagnostics::StepDiagnostics;
-pub use integrate::{settle, step, Damping, Integrator, SettleReport, SolverParams, StepError, Workspace};
+pub use integrate::{
+    settle, step, Damping, HessianChoice, Integrator, SettleReport, SolverParams, StepError,
+    Workspace,
+};
 pub use schedule::{AngleRamp, Ramp, Schedule};
 pub use state::State;
 

@@ -86,9 +86,15 @@ impl LinearSolver {
     /// # Errors
     /// [`SolveFailed`] when faer cannot analyse the pattern (out of memory).
     pub fn new(pat: &Pattern) -> Result<LinearSolver, SolveFailed> {
-        let sym = SymbolicSparseColMatRef::new_checked(pat.n, pat.n, &pat.col_ptr, None, &pat.row_idx);
-        let symbolic = factorize_symbolic_cholesky(sym, Side::Lower, SymmetricOrdering::Amd, Default::default())
-            .map_err(|e| SolveFailed(format!("symbolic factorisation: {e:?}")))?;
+        let sym =
+            SymbolicSparseColMatRef::new_checked(pat.n, pat.n, &pat.col_ptr, None, &pat.row_idx);
+        let symbolic = factorize_symbolic_cholesky(
+            sym,
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            Default::default(),
+        )
+        .map_err(|e| SolveFailed(format!("symbolic factorisation: {e:?}")))?;
         let scratch = symbolic
             .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
             .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
@@ -115,7 +121,8 @@ impl LinearSolver {
 
     fn factor(&mut self, pat: &Pattern, values: &[f64]) -> Result<(), SolveFailed> {
         let t0 = std::time::Instant::now();
-        let mean_diag = pat.diag.iter().map(|&d| values[d].abs()).sum::<f64>() / pat.n.max(1) as f64;
+        let mean_diag =
+            pat.diag.iter().map(|&d| values[d].abs()).sum::<f64>() / pat.n.max(1) as f64;
         let mut mu = 0.0;
         for attempt in 0..12 {
             let a: &[f64] = if mu == 0.0 {
@@ -130,7 +137,13 @@ impl LinearSolver {
                 }
                 &self.shifted
             };
-            let sym = SymbolicSparseColMatRef::new_checked(pat.n, pat.n, &pat.col_ptr, None, &pat.row_idx);
+            let sym = SymbolicSparseColMatRef::new_checked(
+                pat.n,
+                pat.n,
+                &pat.col_ptr,
+                None,
+                &pat.row_idx,
+            );
             let mat = SparseColMatRef::new(sym, a);
             let res = self.symbolic.factorize_numeric_llt::<f64>(
                 &mut self.l_values,
@@ -155,7 +168,9 @@ impl LinearSolver {
         }
         self.have_factor = false;
         self.stats.factor_seconds += t0.elapsed().as_secs_f64();
-        Err(SolveFailed("the Hessian is not positive definite even with a diagonal shift of 1e3".into()))
+        Err(SolveFailed(
+            "the Hessian is not positive definite even with a diagonal shift of 1e3".into(),
+        ))
     }
 
     fn apply_factor(&mut self, rhs: &mut [f64]) {
@@ -176,14 +191,22 @@ impl LinearSolver {
     ///
     /// # Errors
     /// [`SolveFailed`] when the matrix cannot be factored even with regularisation.
-    pub fn solve(&mut self, pat: &Pattern, values: &[f64], b: &[f64], x: &mut [f64], opts: &LinearOptions) -> Result<(), SolveFailed> {
+    pub fn solve(
+        &mut self,
+        pat: &Pattern,
+        values: &[f64],
+        b: &[f64],
+        x: &mut [f64],
+        opts: &LinearOptions,
+    ) -> Result<(), SolveFailed> {
         let t0 = std::time::Instant::now();
-        if opts.reuse_factorization && self.have_factor && self.last_cg <= opts.max_cg_iterations / 2 {
-            if self.pcg(pat, values, b, x, opts) {
-                self.stats.reused += 1;
-                self.stats.solve_seconds += t0.elapsed().as_secs_f64();
-                return Ok(());
-            }
+        let try_reuse = opts.reuse_factorization
+            && self.have_factor
+            && self.last_cg <= opts.max_cg_iterations / 2;
+        if try_reuse && self.pcg(pat, values, b, x, opts) {
+            self.stats.reused += 1;
+            self.stats.solve_seconds += t0.elapsed().as_secs_f64();
+            return Ok(());
         }
         self.factor(pat, values)?;
         let t1 = std::time::Instant::now();
@@ -195,7 +218,14 @@ impl LinearSolver {
     }
 
     /// Preconditioned CG from x = 0; true when it converged.
-    fn pcg(&mut self, pat: &Pattern, values: &[f64], b: &[f64], x: &mut [f64], opts: &LinearOptions) -> bool {
+    fn pcg(
+        &mut self,
+        pat: &Pattern,
+        values: &[f64],
+        b: &[f64],
+        x: &mut [f64],
+        opts: &LinearOptions,
+    ) -> bool {
         let n = b.len();
         let bnorm = norm(b);
         x.fill(0.0);
@@ -211,7 +241,7 @@ impl LinearSolver {
         for it in 1..=opts.max_cg_iterations {
             sym_matvec(pat, values, &p, &mut ap);
             let pap = dot(&p, &ap);
-            if !(pap > 0.0) || !pap.is_finite() {
+            if pap.is_nan() || pap <= 0.0 || !pap.is_finite() {
                 self.stats.cg_iterations += it;
                 self.last_cg = usize::MAX;
                 return false;

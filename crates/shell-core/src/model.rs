@@ -6,13 +6,27 @@ use crate::energy::{
     crease::CreaseModel,
     gravity::{gravity_energy, lumped_masses, point_force_energy},
     hinge::{
-        bending_coefficient, dihedral_angle, hinge_energy, hinge_energy_only, AngleParam,
-        HingeParams, Mat12, Vec12,
+        bending_coefficient, dihedral_angle, hinge_energy_mode, hinge_energy_only, unwrap_angle,
+        AngleParam, HingeParams, Mat12, Vec12,
     },
     membrane::{membrane_kernel, FaceRest, Mat9, MembraneModel, MembraneParams, Vec9},
 };
 use crate::sink::{ElementSink, GradientSink};
 use crate::{CoreError, Element, Material, Vec3};
+
+/// Which Hessian [`ShellModel::eval_with`] computes.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Default)]
+pub enum Hessian {
+    /// Energy and gradient only.
+    None,
+    /// The exact Hessian.
+    #[default]
+    Exact,
+    /// A positive-semidefinite Hessian per element: compressive membrane stress clamped, and
+    /// the Gauss–Newton part of each hinge. Energy and gradient stay exact; Newton with it is
+    /// "projected Newton", robust far from equilibrium.
+    Projected,
+}
 
 /// Options of [`ShellModel::new`].
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -382,7 +396,28 @@ impl ShellModel {
         hessian: bool,
         sink: &mut impl ElementSink,
     ) -> Result<EnergyBreakdown, CoreError> {
+        let mode = if hessian {
+            Hessian::Exact
+        } else {
+            Hessian::None
+        };
+        self.eval_with(x, mode, sink)
+    }
+
+    /// [`ShellModel::eval`] with a choice of Hessian: none, exact, or
+    /// [`Hessian::Projected`] (positive semidefinite per element, for projected Newton).
+    ///
+    /// # Errors
+    /// As [`ShellModel::eval`].
+    pub fn eval_with(
+        &self,
+        x: &[Vec3],
+        mode: Hessian,
+        sink: &mut impl ElementSink,
+    ) -> Result<EnergyBreakdown, CoreError> {
         self.check_positions(x)?;
+        let hessian = mode != Hessian::None;
+        let project = mode == Hessian::Projected;
         let mut out = EnergyBreakdown::default();
         let mut g9 = Vec9::zeros();
         let mut h9 = Mat9::zeros();
@@ -396,6 +431,7 @@ impl ShellModel {
                 &xs,
                 &mut g9,
                 hessian.then_some(&mut h9),
+                project,
             );
             let element = || Element::Face {
                 index: i,
@@ -412,12 +448,11 @@ impl ShellModel {
         let mut h12 = Mat12::zeros();
         for (i, (v, p)) in self.hinge_verts.iter().zip(&self.hinge_params).enumerate() {
             let xs = [x[v[0]], x[v[1]], x[v[2]], x[v[3]]];
-            let e = hinge_energy(p, &xs, &mut g12, hessian.then_some(&mut h12)).map_err(|d| {
-                CoreError::Degenerate {
+            let e = hinge_energy_mode(p, &xs, &mut g12, hessian.then_some(&mut h12), project)
+                .map_err(|d| CoreError::Degenerate {
                     element: self.hinge_element(i),
                     why: d.as_str(),
-                }
-            })?;
+                })?;
             let barrier = p.param() == AngleParam::Tan;
             let at_barrier = Self::check_energy(e, barrier, self.hinge_element(i))?;
             if !at_barrier {
@@ -495,6 +530,7 @@ impl ShellModel {
                     &xs,
                     &mut g9,
                     None,
+                    false,
                 ),
             };
             Self::check_energy(
@@ -542,8 +578,25 @@ impl ShellModel {
     pub fn angles(&self, x: &[Vec3]) -> Vec<f64> {
         self.hinge_verts
             .iter()
-            .map(|v| dihedral_angle(&[x[v[0]], x[v[1]], x[v[2]], x[v[3]]]))
+            .zip(&self.hinge_params)
+            .map(|(v, p)| {
+                let raw = dihedral_angle(&[x[v[0]], x[v[1]], x[v[2]], x[v[3]]]);
+                match p.param() {
+                    AngleParam::Theta => unwrap_angle(raw, p.branch()),
+                    AngleParam::Tan => raw,
+                }
+            })
             .collect()
+    }
+
+    /// Moves every θ-form hinge's unwrapping branch to its angle at `x`: call after each
+    /// accepted step, so the energy stays continuous when a fold passes ±180°
+    /// ([`crate::energy::unwrap_angle`]). The solver's step driver does.
+    pub fn update_angle_branches(&mut self, x: &[Vec3]) {
+        let angles = self.angles(x);
+        for (p, a) in self.hinge_params.iter_mut().zip(angles) {
+            p.set_branch(a);
+        }
     }
 }
 

@@ -79,7 +79,12 @@ impl Schedule {
     /// # Errors
     /// [`CoreError::InvalidOption`] for a negative or non-finite duration or angle.
     pub fn push(&mut self, r: AngleRamp) -> Result<(), CoreError> {
-        if !(r.duration >= 0.0 && r.duration.is_finite() && r.from.is_finite() && r.to.is_finite() && r.start.is_finite()) {
+        if !(r.duration >= 0.0
+            && r.duration.is_finite()
+            && r.from.is_finite()
+            && r.to.is_finite()
+            && r.start.is_finite())
+        {
             return Err(CoreError::InvalidOption(format!(
                 "ramp of hinge {}: duration {} s, angles {} → {} rad must be finite and the duration non-negative",
                 r.hinge, r.duration, r.from, r.to
@@ -101,7 +106,10 @@ impl Schedule {
 
     /// The time at which every ramp has reached its target.
     pub fn end_time(&self) -> f64 {
-        self.ramps.iter().map(|r| r.start + r.duration).fold(0.0, f64::max)
+        self.ramps
+            .iter()
+            .map(|r| r.start + r.duration)
+            .fold(0.0, f64::max)
     }
 
     /// Sets every scheduled hinge's rest angle for time `t`.
@@ -112,7 +120,12 @@ impl Schedule {
         for r in &self.ramps {
             // A later ramp of the same hinge wins once it has started: apply in order, skipping
             // ramps not yet started when an earlier one covers the hinge.
-            if t < r.start && self.ramps.iter().any(|o| o.hinge == r.hinge && o.start < r.start) {
+            if t < r.start
+                && self
+                    .ramps
+                    .iter()
+                    .any(|o| o.hinge == r.hinge && o.start < r.start)
+            {
                 continue;
             }
             model.set_rest_angle(r.hinge, r.angle_at(t))?;

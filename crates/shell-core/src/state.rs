@@ -30,7 +30,12 @@ impl State {
 
     /// The flat sheet of a mesh at rest: material coordinates at z = 0.
     pub fn flat(mesh: &fold_mesh::Mesh) -> State {
-        State::at_rest(mesh.uvs().iter().map(|p| Vec3::new(p[0], p[1], 0.0)).collect())
+        State::at_rest(
+            mesh.uvs()
+                .iter()
+                .map(|p| Vec3::new(p[0], p[1], 0.0))
+                .collect(),
+        )
     }
 
     /// Number of vertices.
@@ -45,7 +50,11 @@ impl State {
 
     /// Kinetic energy `½ Σ m |v|²` (J) for lumped masses `m`.
     pub fn kinetic_energy(&self, masses: &[f64]) -> f64 {
-        self.v.iter().zip(masses).map(|(v, m)| 0.5 * m * v.norm_squared()).sum()
+        self.v
+            .iter()
+            .zip(masses)
+            .map(|(v, m)| 0.5 * m * v.norm_squared())
+            .sum()
     }
 
     /// True when every coordinate is finite.

@@ -11,9 +11,23 @@ use shell_core::{Material, ModelOptions, Pins, ShellModel, Vec3};
 fn setup() -> (Mesh, ShellModel, Vec<Vec3>, Pins) {
     let mut mesh = Mesh::rectangle(0.05, 0.04, Resolution::EdgeLength(0.01)).unwrap();
     let id = mesh.new_fold_id();
-    mesh.insert_segment([0.0, 0.013], [0.05, 0.031], Crease::new(id, 90.0), &InsertOptions::default()).unwrap();
+    mesh.insert_segment(
+        [0.0, 0.013],
+        [0.05, 0.031],
+        Crease::new(id, 90.0),
+        &InsertOptions::default(),
+    )
+    .unwrap();
     let mat = Material::preset("printer-paper").unwrap();
-    let mut model = ShellModel::new(&mesh, &mat, &ModelOptions { gravity: Some(Vec3::new(0.0, 0.0, -9.81)), ..Default::default() }).unwrap();
+    let mut model = ShellModel::new(
+        &mesh,
+        &mat,
+        &ModelOptions {
+            gravity: Some(Vec3::new(0.0, 0.0, -9.81)),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     for (i, h) in model.hinges().to_vec().iter().enumerate() {
         if h.kind.is_crease() {
             model.set_rest_angle(i, 0.7).unwrap();
@@ -23,7 +37,14 @@ fn setup() -> (Mesh, ShellModel, Vec<Vec3>, Pins) {
     let x: Vec<Vec3> = mesh
         .uvs()
         .iter()
-        .map(|p| Vec3::new(p[0] * 1.01, p[1] * 0.99, 0.01 * (p[0] * 40.0).sin()) + Vec3::new(rng.random_range(-1e-3..1e-3), rng.random_range(-1e-3..1e-3), rng.random_range(-1e-3..1e-3)))
+        .map(|p| {
+            Vec3::new(p[0] * 1.01, p[1] * 0.99, 0.01 * (p[0] * 40.0).sin())
+                + Vec3::new(
+                    rng.random_range(-1e-3..1e-3),
+                    rng.random_range(-1e-3..1e-3),
+                    rng.random_range(-1e-3..1e-3),
+                )
+        })
         .collect();
     let mut pins = Pins::new(mesh.n_vertices());
     for v in mesh.vertices() {
@@ -45,17 +66,7 @@ fn assemble(model: &ShellModel, pat: &Pattern, x: &[Vec3]) -> (Vec<f64>, Vec<f64
 #[test]
 fn assembled_hessian_matches_finite_differences_of_the_gradient() {
     let (mesh, model, x, pins) = setup();
-    let (dof, n) = { 
-        let mut map = vec![usize::MAX; mesh.n_vertices()];
-        let mut k = 0;
-        for v in 0..mesh.n_vertices() {
-            if !pins.is_pinned(v) {
-                map[v] = k;
-                k += 3;
-            }
-        }
-        (map, k)
-    };
+    let (dof, n) = pins.dof_map(mesh.n_vertices());
     let pat = Pattern::new(&model, &x, dof.clone(), n).unwrap();
     assert!(pat.matches(&model));
     let (vals, _) = assemble(&model, &pat, &x);
@@ -69,13 +80,28 @@ fn assembled_hessian_matches_finite_differences_of_the_gradient() {
         let shift = |s: f64| -> Vec<Vec3> {
             x.iter()
                 .enumerate()
-                .map(|(v, p)| if dof[v] == usize::MAX { *p } else { p + s * Vec3::new(dir[dof[v]], dir[dof[v] + 1], dir[dof[v] + 2]) })
+                .map(|(v, p)| {
+                    if dof[v] == usize::MAX {
+                        *p
+                    } else {
+                        p + s * Vec3::new(dir[dof[v]], dir[dof[v] + 1], dir[dof[v] + 2])
+                    }
+                })
                 .collect()
         };
         let (_, gp) = assemble(&model, &pat, &shift(eps));
         let (_, gm) = assemble(&model, &pat, &shift(-eps));
-        let fd: Vec<f64> = gp.iter().zip(&gm).map(|(a, b)| (a - b) / (2.0 * eps)).collect();
-        let num: f64 = fd.iter().zip(&hv).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+        let fd: Vec<f64> = gp
+            .iter()
+            .zip(&gm)
+            .map(|(a, b)| (a - b) / (2.0 * eps))
+            .collect();
+        let num: f64 = fd
+            .iter()
+            .zip(&hv)
+            .map(|(a, b)| (a - b) * (a - b))
+            .sum::<f64>()
+            .sqrt();
         let den: f64 = fd.iter().map(|a| a * a).sum::<f64>().sqrt();
         worst = worst.max(num / den);
     }
@@ -86,27 +112,17 @@ fn assembled_hessian_matches_finite_differences_of_the_gradient() {
 #[test]
 fn cholesky_solve_is_exact_and_reuses_the_symbolic_factor() {
     let (mesh, model, x, pins) = setup();
-    let (dof, n) = {
-        let mut map = vec![usize::MAX; mesh.n_vertices()];
-        let mut k = 0;
-        for v in 0..mesh.n_vertices() {
-            if !pins.is_pinned(v) {
-                map[v] = k;
-                k += 3;
-            }
-        }
-        (map, k)
-    };
+    let (dof, n) = pins.dof_map(mesh.n_vertices());
     let pat = Pattern::new(&model, &x, dof, n).unwrap();
     let (mut vals, _) = assemble(&model, &pat, &x);
     // Make it positive definite (diagonally dominant, as a large inertia term would).
     let mut rowsum = vec![0.0; n];
     for j in 0..n {
-        for p in pat.col_ptr[j]..pat.col_ptr[j + 1] {
-            let i = pat.row_idx[p];
-            rowsum[i] += vals[p].abs();
+        let range = pat.col_ptr[j]..pat.col_ptr[j + 1];
+        for (&i, &a) in pat.row_idx[range.clone()].iter().zip(&vals[range]) {
+            rowsum[i] += a.abs();
             if i != j {
-                rowsum[j] += vals[p].abs();
+                rowsum[j] += a.abs();
             }
         }
     }
@@ -117,14 +133,25 @@ fn cholesky_solve_is_exact_and_reuses_the_symbolic_factor() {
     let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
     for reuse in [false, true, true] {
         let mut xs = vec![0.0; n];
-        let opts = LinearOptions { reuse_factorization: reuse, cg_tolerance: 1e-12, ..LinearOptions::default() };
+        let opts = LinearOptions {
+            reuse_factorization: reuse,
+            cg_tolerance: 1e-12,
+            ..LinearOptions::default()
+        };
         solver.solve(&pat, &vals, &b, &mut xs, &opts).unwrap();
         let mut r = vec![0.0; n];
         sym_matvec(&pat, &vals, &xs, &mut r);
-        let err = r.iter().zip(&b).map(|(a, c)| (a - c).abs()).fold(0.0, f64::max);
+        let err = r
+            .iter()
+            .zip(&b)
+            .map(|(a, c)| (a - c).abs())
+            .fold(0.0, f64::max);
         assert!(err < 1e-8, "residual {err}");
     }
     assert_eq!(solver.stats.symbolic_factorizations, 1);
-    assert_eq!(solver.stats.factorizations, 1, "the second and third solves reuse the factor");
+    assert_eq!(
+        solver.stats.factorizations, 1,
+        "the second and third solves reuse the factor"
+    );
     assert!(solver.stats.reused >= 2);
 }

@@ -51,17 +51,33 @@ fn check_membrane(model: MembraneModel, seed: u64) -> (f64, f64) {
         let energy = |v: &[f64]| {
             let xs = unflatten(v);
             let mut g = Vec9::zeros();
-            membrane_kernel(model, &rest, &p, &[xs[0], xs[1], xs[2]], &mut g, None)
+            membrane_kernel(
+                model,
+                &rest,
+                &p,
+                &[xs[0], xs[1], xs[2]],
+                &mut g,
+                None,
+                false,
+            )
         };
         let grad = |v: &[f64]| {
             let xs = unflatten(v);
             let mut g = Vec9::zeros();
-            membrane_kernel(model, &rest, &p, &[xs[0], xs[1], xs[2]], &mut g, None);
+            membrane_kernel(
+                model,
+                &rest,
+                &p,
+                &[xs[0], xs[1], xs[2]],
+                &mut g,
+                None,
+                false,
+            );
             g.as_slice().to_vec()
         };
         let mut g = Vec9::zeros();
         let mut h = Mat9::zeros();
-        let e = membrane_kernel(model, &rest, &p, &x, &mut g, Some(&mut h));
+        let e = membrane_kernel(model, &rest, &p, &x, &mut g, Some(&mut h), false);
         assert!(e.is_finite());
         let xf = flatten(&x);
         let step = 1e-5 * scale;

@@ -1,10 +1,10 @@
 //! The implicit solver: energy behaviour of each integrator, quasi-static folds, the
 //! cantilever against the elastica, stability where explicit methods fail, exact pins.
 
-use fold_mesh::{Crease, FoldId, InsertOptions, Mesh, Resolution};
+use fold_mesh::{Crease, InsertOptions, Mesh, Resolution};
 use shell_core::{
-    step, AngleParam, AngleRamp, Integrator, Material, ModelOptions, Pins, Ramp, Schedule, ShellModel, SolverParams,
-    State, StepError, Vec3, Workspace,
+    step, AngleParam, AngleRamp, Integrator, Material, ModelOptions, Pins, Ramp, Schedule,
+    ShellModel, SolverParams, State, StepError, Vec3, Workspace,
 };
 
 fn sheet(w: f64, h: f64, el: f64) -> Mesh {
@@ -12,12 +12,19 @@ fn sheet(w: f64, h: f64, el: f64) -> Mesh {
 }
 
 fn crease_hinges(model: &ShellModel) -> Vec<usize> {
-    model.hinges().iter().enumerate().filter(|(_, h)| h.kind.is_crease()).map(|(i, _)| i).collect()
+    model
+        .hinges()
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| h.kind.is_crease())
+        .map(|(i, _)| i)
+        .collect()
 }
 
 fn fold(mesh: &mut Mesh, p: [f64; 2], q: [f64; 2], deg: f64) {
     let id = mesh.new_fold_id();
-    mesh.insert_segment(p, q, Crease::new(id, deg), &InsertOptions::default()).unwrap();
+    mesh.insert_segment(p, q, Crease::new(id, deg), &InsertOptions::default())
+        .unwrap();
 }
 
 fn ramp_all(model: &ShellModel, to: f64, start: f64, duration: f64) -> Schedule {
@@ -47,7 +54,9 @@ fn run(
     n: usize,
 ) -> Result<Vec<shell_core::StepDiagnostics>, StepError> {
     let mut ws = Workspace::new();
-    (0..n).map(|_| step(params, model, state, pins, sched, dt, &mut ws)).collect()
+    (0..n)
+        .map(|_| step(params, model, state, pins, sched, dt, &mut ws))
+        .collect()
 }
 
 fn pin_where(mesh: &Mesh, state: &State, f: impl Fn([f64; 2]) -> bool) -> Pins {
@@ -82,14 +91,23 @@ fn quasi_static_crease_reaches_its_rest_angle() {
         let angles = model.angles(&state.x);
         for &h in &creases {
             let a = angles[h].to_degrees();
-            assert!((a - target).abs() < tol, "crease hinge {h}: {a}° (target {target}°)");
+            assert!(
+                (a - target).abs() < tol,
+                "crease hinge {h}: {a}° (target {target}°)"
+            );
         }
         // Valley positive: the free flap rises towards the front (+z), to a height of about
         // half its width times sin(target).
-        let free: Vec<f64> = (0..mesh.n_vertices()).filter(|&v| !pins.is_pinned(v)).map(|v| state.x[v].z).collect();
+        let free: Vec<f64> = (0..mesh.n_vertices())
+            .filter(|&v| !pins.is_pinned(v))
+            .map(|v| state.x[v].z)
+            .collect();
         let zmean = free.iter().sum::<f64>() / free.len() as f64;
         let want = 0.5 * 0.05 * target.to_radians().sin();
-        assert!(zmean > 0.5 * want, "flap should rise to +z: mean z {zmean}, expected about {want}");
+        assert!(
+            zmean > 0.5 * want,
+            "flap should rise to +z: mean z {zmean}, expected about {want}"
+        );
     }
 }
 
@@ -114,8 +132,15 @@ fn newmark_average_acceleration_conserves_energy_of_a_swinging_sheet() {
     let mut state = State::at_rest(mesh.uvs().iter().map(|&p| place(p, a)).collect());
     let pins = pin_where(&mesh, &state, |p| (p[1] - h).abs() < 1e-12);
     let masses = model.lumped_masses();
-    let rest_pot: f64 = mesh.uvs().iter().zip(&masses).map(|(&p, m)| -m * g.dot(&place(p, 0.0))).sum();
-    let total = |model: &ShellModel, s: &State| model.energy(&s.x).unwrap().total() + s.kinetic_energy(&masses) - rest_pot;
+    let rest_pot: f64 = mesh
+        .uvs()
+        .iter()
+        .zip(&masses)
+        .map(|(&p, m)| -m * g.dot(&place(p, 0.0)))
+        .sum();
+    let total = |model: &ShellModel, s: &State| {
+        model.energy(&s.x).unwrap().total() + s.kinetic_energy(&masses) - rest_pot
+    };
     let e0 = total(&model, &state);
     assert!(e0 > 0.0);
     let params = SolverParams::new(Integrator::NEWMARK);
@@ -124,16 +149,25 @@ fn newmark_average_acceleration_conserves_energy_of_a_swinging_sheet() {
     let mut worst: f64 = 0.0;
     let mut max_swing: f64 = 0.0;
     for _ in 0..100 {
-        step(&params, &mut model, &mut state, &pins, &sched, 0.005, &mut ws).unwrap();
+        step(
+            &params, &mut model, &mut state, &pins, &sched, 0.005, &mut ws,
+        )
+        .unwrap();
         worst = worst.max((total(&model, &state) - e0).abs() / e0);
-        let bottom = state.x.iter().map(|p| p.y).fold(f64::NEG_INFINITY, f64::max);
+        let bottom = state
+            .x
+            .iter()
+            .map(|p| p.y)
+            .fold(f64::NEG_INFINITY, f64::max);
         max_swing = max_swing.max(bottom);
     }
     assert!(worst < 0.01, "energy drift {worst}");
     // It did swing through (the bottom edge's y changes sign over a period).
     assert!(max_swing > 0.0);
     let ymin = state.x.iter().map(|p| p.y).fold(f64::INFINITY, f64::min);
-    eprintln!("Newmark swing: worst relative energy drift {worst:.2e}, final y range [{ymin:.4}, ..]");
+    eprintln!(
+        "Newmark swing: worst relative energy drift {worst:.2e}, final y range [{ymin:.4}, ..]"
+    );
 }
 
 #[test]
@@ -158,9 +192,15 @@ fn backward_euler_never_increases_energy_without_loads() {
     let mut e_prev = model.energy(&state.x).unwrap().total() + state.kinetic_energy(&masses);
     let e_start = e_prev;
     for i in 0..60 {
-        let d = step(&params, &mut model, &mut state, &pins, &sched, 0.01, &mut ws).unwrap();
+        let d = step(
+            &params, &mut model, &mut state, &pins, &sched, 0.01, &mut ws,
+        )
+        .unwrap();
         let e = d.total_energy();
-        assert!(e <= e_prev * (1.0 + 1e-9) + 1e-15, "step {i}: energy rose from {e_prev} to {e}");
+        assert!(
+            e <= e_prev * (1.0 + 1e-9) + 1e-15,
+            "step {i}: energy rose from {e_prev} to {e}"
+        );
         e_prev = e;
     }
     assert!(e_prev < e_start, "it must dissipate something");
@@ -175,16 +215,33 @@ fn explicit_euler_diverges_where_implicit_methods_stay_bounded() {
     let sched = ramp_all(&model0, 120f64.to_radians(), 0.0, 0.5);
     let dt = 1.0 / 60.0;
     let mut bounded = Vec::new();
-    for integ in [Integrator::ExplicitEuler, Integrator::BackwardEuler, Integrator::NEWMARK] {
+    for integ in [
+        Integrator::ExplicitEuler,
+        Integrator::BackwardEuler,
+        Integrator::NEWMARK,
+    ] {
         let mut model = model0.clone();
         let mut state = State::flat(&mesh);
         let pins = pin_where(&mesh, &state, |p| p[1] < 0.02);
-        let r = run(&SolverParams::new(integ), &mut model, &mut state, &pins, &sched, dt, 40);
+        let r = run(
+            &SolverParams::new(integ),
+            &mut model,
+            &mut state,
+            &pins,
+            &sched,
+            dt,
+            40,
+        );
         assert!(state.is_finite(), "{integ:?} left NaN in the state");
         match integ {
             Integrator::ExplicitEuler => match r {
-                Err(StepError::Diverged { reason, .. }) => eprintln!("explicit Euler at 1/60 s: diverged ({reason})"),
-                other => panic!("explicit Euler at dt = 1/60 s should diverge, got {:?}", other.map(|d| d.len())),
+                Err(StepError::Diverged { reason, .. }) => {
+                    eprintln!("explicit Euler at 1/60 s: diverged ({reason})")
+                }
+                other => panic!(
+                    "explicit Euler at dt = 1/60 s should diverge, got {:?}",
+                    other.map(|d| d.len())
+                ),
             },
             _ => {
                 let d = r.unwrap_or_else(|e| panic!("{integ:?}: {e}"));
@@ -206,7 +263,16 @@ fn sudden_rest_angle_change_does_not_blow_up_backward_euler() {
     let sched = ramp_all(&model, 170f64.to_radians(), 0.0, 0.0);
     let mut state = State::flat(&mesh);
     let pins = pin_where(&mesh, &state, |p| p[1] < 0.3 * p[0]);
-    let d = run(&SolverParams::new(Integrator::BackwardEuler), &mut model, &mut state, &pins, &sched, 1.0 / 60.0, 60).unwrap();
+    let d = run(
+        &SolverParams::new(Integrator::BackwardEuler),
+        &mut model,
+        &mut state,
+        &pins,
+        &sched,
+        1.0 / 60.0,
+        60,
+    )
+    .unwrap();
     assert!(state.is_finite());
     let angles = model.angles(&state.x);
     let creases = crease_hinges(&model);
@@ -216,7 +282,11 @@ fn sudden_rest_angle_change_does_not_blow_up_backward_euler() {
         mean.to_degrees(),
         d.iter().map(|x| x.rejected).sum::<usize>()
     );
-    assert!(mean.to_degrees() > 90.0, "the fold should be well on its way, mean {}", mean.to_degrees());
+    assert!(
+        mean.to_degrees() > 90.0,
+        "the fold should be well on its way, mean {}",
+        mean.to_degrees()
+    );
 }
 
 #[test]
@@ -228,18 +298,41 @@ fn pins_hold_bitwise() {
         gravity: Some(Vec3::new(0.0, 0.0, -9.81)),
         ..ModelOptions::default()
     };
-    for integ in [Integrator::BackwardEuler, Integrator::NEWMARK, Integrator::QuasiStatic, Integrator::SymplecticEuler] {
+    for integ in [
+        Integrator::BackwardEuler,
+        Integrator::NEWMARK,
+        Integrator::QuasiStatic,
+        Integrator::SymplecticEuler,
+    ] {
         let mut model = ShellModel::new(&mesh, &mat, &opts).unwrap();
         let sched = ramp_all(&model, -90f64.to_radians(), 0.0, 0.2);
         let mut state = State::flat(&mesh);
         let pins = pin_where(&mesh, &state, |p| p[0] < 0.01);
-        let before: Vec<Vec3> = (0..mesh.n_vertices()).filter(|&v| pins.is_pinned(v)).map(|v| state.x[v]).collect();
+        let before: Vec<Vec3> = (0..mesh.n_vertices())
+            .filter(|&v| pins.is_pinned(v))
+            .map(|v| state.x[v])
+            .collect();
         let dt = if integ.is_explicit() { 1e-6 } else { 0.02 };
         let n = if integ.is_explicit() { 50 } else { 15 };
-        run(&SolverParams::new(integ), &mut model, &mut state, &pins, &sched, dt, n).unwrap();
-        let after: Vec<Vec3> = (0..mesh.n_vertices()).filter(|&v| pins.is_pinned(v)).map(|v| state.x[v]).collect();
+        run(
+            &SolverParams::new(integ),
+            &mut model,
+            &mut state,
+            &pins,
+            &sched,
+            dt,
+            n,
+        )
+        .unwrap();
+        let after: Vec<Vec3> = (0..mesh.n_vertices())
+            .filter(|&v| pins.is_pinned(v))
+            .map(|v| state.x[v])
+            .collect();
         assert_eq!(before, after, "{integ:?} moved a pin");
-        assert!(state.x.iter().any(|p| p.z != 0.0), "{integ:?}: nothing moved");
+        assert!(
+            state.x.iter().any(|p| p.z != 0.0),
+            "{integ:?}: nothing moved"
+        );
     }
 }
 
@@ -262,28 +355,117 @@ fn cantilever(n: usize) -> (f64, f64) {
     let mut params = SolverParams::new(Integrator::QuasiStatic);
     params.max_newton_iterations = 300;
     let mut ws = Workspace::new();
-    let rep = shell_core::settle(&params, &mut model, &mut state, &pins, &Schedule::new(), 1.0, 5.0, &mut ws, |_, _| {}).unwrap();
-    assert!(rep.settled, "n = {n}: not settled, residual {}", rep.last.residual);
-    let tip: Vec<usize> = mesh.vertices().filter(|&v| (mesh.uv(v)[0] - (l + h)).abs() < 1e-12).map(|v| v.idx()).collect();
+    let rep = shell_core::settle(
+        &params,
+        &mut model,
+        &mut state,
+        &pins,
+        &Schedule::new(),
+        1.0,
+        5.0,
+        &mut ws,
+        |_, _| {},
+    )
+    .unwrap();
+    assert!(
+        rep.settled,
+        "n = {n}: not settled, residual {}",
+        rep.last.residual
+    );
+    let tip: Vec<usize> = mesh
+        .vertices()
+        .filter(|&v| (mesh.uv(v)[0] - (l + h)).abs() < 1e-12)
+        .map(|v| v.idx())
+        .collect();
     let z = tip.iter().map(|&v| state.x[v].z).sum::<f64>() / tip.len() as f64;
     let x = tip.iter().map(|&v| state.x[v].x).sum::<f64>() / tip.len() as f64;
     (-z / l, (l - (x - h)) / l)
 }
 
+/// The inextensible elastica under self-weight, by shooting: θ'' = −w (1 − σ) cos θ on
+/// [0, 1], θ(0) = 0, θ'(1) = 0. Returns (tip deflection, shortening) over L.
+fn elastica(w: f64) -> (f64, f64) {
+    let n = 4000;
+    let shoot = |c: f64| -> (f64, f64, f64) {
+        // State (θ, θ', y, x) integrated by RK4.
+        let f = |s: f64, u: [f64; 4]| [u[1], -w * (1.0 - s) * u[0].cos(), u[0].sin(), u[0].cos()];
+        let h = 1.0 / n as f64;
+        let mut u = [0.0, c, 0.0, 0.0];
+        for k in 0..n {
+            let s = k as f64 * h;
+            let add = |a: [f64; 4], b: [f64; 4], t: f64| {
+                std::array::from_fn::<f64, 4, _>(|i| a[i] + t * b[i])
+            };
+            let k1 = f(s, u);
+            let k2 = f(s + h / 2.0, add(u, k1, h / 2.0));
+            let k3 = f(s + h / 2.0, add(u, k2, h / 2.0));
+            let k4 = f(s + h, add(u, k3, h));
+            u = std::array::from_fn(|i| {
+                u[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
+        }
+        (u[1], u[2], 1.0 - u[3])
+    };
+    // θ'(1) is increasing in c; bisect on [0, 2w].
+    let (mut lo, mut hi) = (0.0, 2.0 * w + 1.0);
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if shoot(mid).0 > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let (_, d, s) = shoot(0.5 * (lo + hi));
+    (d, s)
+}
+
+#[test]
+fn elastica_reference_matches_the_published_values() {
+    for (w, d, s) in [
+        (1.0, 0.12347, 0.00875),
+        (5.0, 0.49591, 0.15334),
+        (10.0, 0.70020, 0.34365),
+    ] {
+        let (dd, ss) = elastica(w);
+        assert!(
+            (dd - d).abs() < 2e-5 && (ss - s).abs() < 2e-5,
+            "w = {w}: {dd}, {ss}"
+        );
+    }
+}
+
 #[test]
 fn cantilever_under_self_weight_converges_to_the_elastica() {
-    // Inextensible elastica, w = 1: deflection 0.12347 L, shortening 0.00875 L.
-    let (d_ref, s_ref) = (0.12347, 0.00875);
-    let results: Vec<(usize, f64, f64)> = [8usize, 16, 24].iter().map(|&n| {
-        let (d, s) = cantilever(n);
-        (n, d, s)
-    }).collect();
+    // On a near-equilateral mesh the discrete hinge energy is ∝ κ₁² + κ₂² − ⅔κ₁κ₂ (an
+    // effective bending Poisson ratio of −1/3), so a strip free to curve across its width
+    // bends with ⁸⁄₉ D: it converges to the elastica of w = 9/8, not of w = 1.
+    let w = 1.0;
+    let (d_plate, s_plate) = elastica(w);
+    let (d_ref, s_ref) = elastica(9.0 / 8.0 * w);
+    let results: Vec<(usize, f64, f64)> = [16usize, 24, 32]
+        .iter()
+        .map(|&n| {
+            let (d, s) = cantilever(n);
+            (n, d, s)
+        })
+        .collect();
     for (n, d, s) in &results {
-        eprintln!("cantilever n = {n}: deflection/L {d:.5} (ref {d_ref}), shortening/L {s:.5} (ref {s_ref})");
+        eprintln!(
+            "cantilever n = {n}: deflection/L {d:.5} (elastica with ⁸⁄₉D {d_ref:.5}, with D {d_plate:.5}), shortening/L {s:.5} ({s_ref:.5}, {s_plate:.5})"
+        );
     }
     let err = |d: f64| (d - d_ref).abs() / d_ref;
     let (first, last) = (results[0], results[results.len() - 1]);
     assert!(err(last.1) < err(first.1), "no convergence: {results:?}");
-    assert!(err(last.1) < 0.05, "finest mesh deflection off by {:.1}%", 100.0 * err(last.1));
-    assert!((last.2 - s_ref).abs() / s_ref < 0.15, "finest mesh shortening {} vs {s_ref}", last.2);
+    assert!(
+        err(last.1) < 0.03,
+        "finest mesh deflection off by {:.1}%",
+        100.0 * err(last.1)
+    );
+    assert!(
+        (last.2 - s_ref).abs() / s_ref < 0.05,
+        "finest mesh shortening {} vs {s_ref}",
+        last.2
+    );
 }

@@ -155,6 +155,8 @@ pub struct HingeParams {
     rest_angle: f64,
     param: AngleParam,
     phi_rest: f64,
+    /// The θ-form angle is taken on the branch nearest this (see [`unwrap_angle`]).
+    branch: f64,
 }
 
 impl HingeParams {
@@ -174,7 +176,19 @@ impl HingeParams {
             rest_angle,
             param,
             phi_rest: param.phi(rest_angle),
+            branch: 0.0,
         })
+    }
+    /// The angle the θ form unwraps towards (radians, 0 by default).
+    pub fn branch(&self) -> f64 {
+        self.branch
+    }
+    /// Sets the unwrapping reference: a solver sets it to the hinge's angle at the last
+    /// accepted state, so the θ-form energy stays continuous as a fold passes ±180°.
+    pub fn set_branch(&mut self, branch: f64) {
+        if branch.is_finite() {
+            self.branch = branch;
+        }
     }
     /// The energy coefficient.
     pub fn stiffness(&self) -> f64 {
@@ -481,6 +495,32 @@ pub fn hinge_energy(
     grad: &mut Vec12,
     hess: Option<&mut Mat12>,
 ) -> Result<f64, HingeDegeneracy> {
+    hinge_energy_mode(p, x, grad, hess, false)
+}
+
+/// The signed angle `raw` ∈ (−π, π] moved by a multiple of 2π to the branch nearest
+/// `branch`. Tracking the branch from step to step keeps the θ-form energy continuous when a
+/// fold passes ±180° (there is no contact to stop it), instead of jumping from (π − θ̄)² to
+/// (−π − θ̄)².
+#[inline]
+pub fn unwrap_angle(raw: f64, branch: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    raw + tau * ((branch - raw) / tau).round()
+}
+
+/// [`hinge_energy`] with an optional positive-semidefinite Hessian: with `project`, the
+/// Hessian is the Gauss–Newton part `max(W'', 0) ∇θ ∇θᵀ` (the `W' ∇²θ` term, indefinite
+/// whenever θ ≠ θ̄, is dropped), for projected Newton. Energy and gradient are exact.
+///
+/// # Errors
+/// As [`hinge_energy`].
+pub fn hinge_energy_mode(
+    p: &HingeParams,
+    x: &[Vec3; 4],
+    grad: &mut Vec12,
+    hess: Option<&mut Mat12>,
+    project: bool,
+) -> Result<f64, HingeDegeneracy> {
     let geo = match geometry(x) {
         Ok(g) => g,
         Err(d) => {
@@ -488,7 +528,10 @@ pub fn hinge_energy(
             return Err(d);
         }
     };
-    let theta = geo.theta;
+    let theta = match p.param {
+        AngleParam::Theta => unwrap_angle(geo.theta, p.branch),
+        AngleParam::Tan => geo.theta,
+    };
     let k = p.stiffness;
     // dW/dθ = 2k(φ − φ̄)φ', d²W/dθ² = 2k(φ'² + (φ − φ̄)φ'').
     let (w, d1, d2) = match p.param {
@@ -516,7 +559,11 @@ pub fn hinge_energy(
     let (g, s) = theta_gradient(&geo);
     write_gradient(grad, &g, d1);
     if let Some(h) = hess {
-        write_hessian(&geo, &g, s, d1, d2, h);
+        if project {
+            write_hessian(&geo, &g, s, 0.0, d2.max(0.0), h);
+        } else {
+            write_hessian(&geo, &g, s, d1, d2, h);
+        }
     }
     Ok(w)
 }
@@ -527,7 +574,11 @@ pub fn hinge_energy(
 /// [`HingeDegeneracy`] when the edge has zero length or a face has zero area.
 pub fn hinge_energy_only(p: &HingeParams, x: &[Vec3; 4]) -> Result<f64, HingeDegeneracy> {
     // The same checks as the derivative path, so both agree on which states are errors.
-    let theta = geometry(x)?.theta;
+    let raw = geometry(x)?.theta;
+    let theta = match p.param {
+        AngleParam::Theta => unwrap_angle(raw, p.branch),
+        AngleParam::Tan => raw,
+    };
     let d = p.param.phi(theta) - p.phi_rest;
     if d.is_infinite() {
         return Ok(f64::INFINITY);

@@ -162,6 +162,7 @@ fn assemble(
     d: &Density,
     grad: &mut Vec9,
     hess: Option<&mut Mat9>,
+    project: bool,
 ) {
     // ∂W/∂f0 = 2 W0 f0 + W2 f1, ∂W/∂f1 = 2 W1 f1 + W2 f0.
     let gf = [
@@ -180,7 +181,16 @@ fn assemble(
     //   H01 = 4W01 f0f1ᵀ + 2W02 f0f0ᵀ + 2W12 f1f1ᵀ + W22 f1f0ᵀ + W2 I = H10ᵀ,
     // and block (a, c) of the 9×9 is Σ_ik b_a[i] b_c[k] H_ik = P f0f0ᵀ + Q f1f1ᵀ + R f0f1ᵀ
     // + S f1f0ᵀ + T I with the scalars below.
-    let w = &d.d2w;
+    // The stress (geometric) term s ⊗ I with s = 2 ∂W/∂C, and the material term through the
+    // density's Hessian in c. Projected: both replaced by their positive-semidefinite parts
+    // (compressive stress clamped to zero, the tension-field Hessian), which makes the
+    // element Hessian PSD for projected Newton; energy and gradient stay exact.
+    let mut st = [[2.0 * d.dw[0], d.dw[2]], [d.dw[2], 2.0 * d.dw[1]]];
+    let mut w = d.d2w;
+    if project {
+        st = clamp_sym2(st);
+        w = clamp_sym3(w);
+    }
     let (w00, w11, w22, w01, w02, w12) = (w[0][0], w[1][1], w[2][2], w[0][1], w[0][2], w[1][2]);
     let (f0, f1) = (&f[0], &f[1]);
     let h: &mut [f64; 81] = h.as_mut_slice().try_into().expect("9×9");
@@ -192,7 +202,7 @@ fn assemble(
             let q = w22 * xy00 + 4.0 * w11 * xy11 + 2.0 * w12 * (xy01 + xy10);
             let r = 2.0 * w02 * xy00 + 2.0 * w12 * xy11 + 4.0 * w01 * xy01 + w22 * xy10;
             let s = 2.0 * w02 * xy00 + 2.0 * w12 * xy11 + w22 * xy01 + 4.0 * w01 * xy10;
-            let t = 2.0 * d.dw[0] * xy00 + 2.0 * d.dw[1] * xy11 + d.dw[2] * (xy01 + xy10);
+            let t = st[0][0] * xy00 + st[1][1] * xy11 + st[0][1] * (xy01 + xy10);
             // v_ij = f0_j (p f0_i + s f1_i) + f1_j (r f0_i + q f1_i) + t δ_ij
             let u = f0 * p + f1 * s;
             let w = f0 * r + f1 * q;
@@ -212,6 +222,53 @@ fn assemble(
     }
 }
 
+/// The positive-semidefinite part of a symmetric 2×2 matrix.
+fn clamp_sym2(m: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
+    let (a, b, c) = (m[0][0], m[0][1], m[1][1]);
+    let mean = 0.5 * (a + c);
+    let r = (0.25 * (a - c) * (a - c) + b * b).sqrt();
+    let (l1, l2) = (mean + r, mean - r);
+    if l2 >= 0.0 {
+        return m;
+    }
+    if l1 <= 0.0 {
+        return [[0.0; 2]; 2];
+    }
+    // Keep the positive eigenpair l1 v vᵀ.
+    let v = if b != 0.0 {
+        let v = [l1 - c, b];
+        let n = (v[0] * v[0] + v[1] * v[1]).sqrt();
+        [v[0] / n, v[1] / n]
+    } else if a >= c {
+        [1.0, 0.0]
+    } else {
+        [0.0, 1.0]
+    };
+    [
+        [l1 * v[0] * v[0], l1 * v[0] * v[1]],
+        [l1 * v[0] * v[1], l1 * v[1] * v[1]],
+    ]
+}
+
+/// The positive-semidefinite part of a symmetric 3×3 matrix (unchanged when already PSD).
+fn clamp_sym3(m: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    let mm = nalgebra::Matrix3::from_fn(|i, j| m[i][j]);
+    // Cheap exit for the common case (StVK's constant, positive definite density Hessian).
+    if mm.cholesky().is_some() {
+        return m;
+    }
+    let eig = mm.symmetric_eigen();
+    let mut out = nalgebra::Matrix3::zeros();
+    for k in 0..3 {
+        let l = eig.eigenvalues[k];
+        if l > 0.0 {
+            let v = eig.eigenvectors.column(k);
+            out += v * v.transpose() * l;
+        }
+    }
+    std::array::from_fn(|i| std::array::from_fn(|j| out[(i, j)]))
+}
+
 #[inline(always)]
 fn cauchy_green(f: &[Vector3<f64>; 2]) -> [f64; 3] {
     [f[0].dot(&f[0]), f[1].dot(&f[1]), f[0].dot(&f[1])]
@@ -227,9 +284,21 @@ pub fn stvk(
     grad: &mut Vec9,
     hess: Option<&mut Mat9>,
 ) -> f64 {
+    stvk_mode(rest, p, x, grad, hess, false)
+}
+
+#[inline(always)]
+fn stvk_mode(
+    rest: &FaceRest,
+    p: &MembraneParams,
+    x: &[Vec3; 3],
+    grad: &mut Vec9,
+    hess: Option<&mut Mat9>,
+    project: bool,
+) -> f64 {
     let f = deformation_columns(rest, x);
     let d = stvk_density(cauchy_green(&f), p, rest.area);
-    assemble(rest, &f, &d, grad, hess);
+    assemble(rest, &f, &d, grad, hess, project);
     d.w
 }
 
@@ -250,10 +319,22 @@ pub fn neo_hookean(
     grad: &mut Vec9,
     hess: Option<&mut Mat9>,
 ) -> f64 {
+    neo_hookean_mode(rest, p, x, grad, hess, false)
+}
+
+#[inline(always)]
+fn neo_hookean_mode(
+    rest: &FaceRest,
+    p: &MembraneParams,
+    x: &[Vec3; 3],
+    grad: &mut Vec9,
+    hess: Option<&mut Mat9>,
+    project: bool,
+) -> f64 {
     let f = deformation_columns(rest, x);
     match neo_hookean_density(cauchy_green(&f), p, rest.area) {
         Some(d) => {
-            assemble(rest, &f, &d, grad, hess);
+            assemble(rest, &f, &d, grad, hess, project);
             d.w
         }
         None => {
@@ -272,7 +353,9 @@ pub fn green_strain(rest: &FaceRest, x: &[Vec3; 3]) -> [f64; 3] {
     [0.5 * (c[0] - 1.0), 0.5 * (c[1] - 1.0), 0.5 * c[2]]
 }
 
-/// Dispatches on the membrane model.
+/// Dispatches on the membrane model. With `project`, the Hessian is replaced by its
+/// positive-semidefinite part in stress and density (see `assemble`), for projected Newton;
+/// energy and gradient are exact either way.
 #[inline]
 pub fn membrane_kernel(
     model: MembraneModel,
@@ -281,9 +364,10 @@ pub fn membrane_kernel(
     x: &[Vec3; 3],
     grad: &mut Vec9,
     hess: Option<&mut Mat9>,
+    project: bool,
 ) -> f64 {
     match model {
-        MembraneModel::StVenantKirchhoff => stvk(rest, p, x, grad, hess),
-        MembraneModel::NeoHookean => neo_hookean(rest, p, x, grad, hess),
+        MembraneModel::StVenantKirchhoff => stvk_mode(rest, p, x, grad, hess, project),
+        MembraneModel::NeoHookean => neo_hookean_mode(rest, p, x, grad, hess, project),
     }
 }

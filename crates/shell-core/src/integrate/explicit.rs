@@ -5,6 +5,7 @@ use crate::constraints::Pins;
 use crate::{CoreError, GradientSink, ShellModel, State, Vec3};
 
 /// One explicit sub-step of length `h`; `symplectic` updates velocity first.
+#[allow(clippy::needless_range_loop)] // four per-vertex arrays advance together
 pub(crate) fn explicit_substep(
     model: &ShellModel,
     masses: &[f64],
@@ -23,7 +24,8 @@ pub(crate) fn explicit_substep(
             state.a[v] = Vec3::zeros();
             continue;
         }
-        let f = -Vec3::new(g.grad[3 * v], g.grad[3 * v + 1], g.grad[3 * v + 2]) - mass_damping * masses[v] * state.v[v];
+        let f = -Vec3::new(g.grad[3 * v], g.grad[3 * v + 1], g.grad[3 * v + 2])
+            - mass_damping * masses[v] * state.v[v];
         let a = f / masses[v];
         if symplectic {
             state.v[v] += h * a;

@@ -8,5 +8,5 @@ mod params;
 mod step;
 
 pub use newton::{NewtonReport, Objective};
-pub use params::{Damping, Integrator, SolverParams};
+pub use params::{Damping, HessianChoice, Integrator, SolverParams};
 pub use step::{settle, step, SettleReport, StepError, Workspace, SETTLE_RESIDUAL, SETTLE_SPEED};

@@ -6,9 +6,10 @@
 //! anchor, K₀ the Hessian at the step's start), by Newton steps with Armijo backtracking. A
 //! [`StepLimiter`] (the later contact issue's continuous collision check) can cap each step.
 
+use super::params::HessianChoice;
 use crate::assembly::{sym_matvec, Assembler, Pattern};
 use crate::linsolve::{LinearOptions, LinearSolver};
-use crate::{EnergyBreakdown, NullSink, ShellModel, Vec3};
+use crate::{EnergyBreakdown, Hessian, NullSink, ShellModel, Vec3};
 
 /// The quadratic terms that turn the model's energy into an integrator's potential.
 #[derive(Clone, Debug)]
@@ -84,7 +85,17 @@ impl Buffers {
 }
 
 /// Quadratic part of Φ and its gradient/Hessian over free dofs (added into the buffers).
-fn quadratic(obj: &Objective, pat: &Pattern, masses: &[f64], x: &[Vec3], grad: Option<&mut [f64]>, values: Option<&mut [f64]>, tmp: &mut [f64], tmp2: &mut [f64]) -> f64 {
+#[allow(clippy::too_many_arguments)] // split borrows of the Newton buffers
+fn quadratic(
+    obj: &Objective,
+    pat: &Pattern,
+    masses: &[f64],
+    x: &[Vec3],
+    grad: Option<&mut [f64]>,
+    values: Option<&mut [f64]>,
+    tmp: &mut [f64],
+    tmp2: &mut [f64],
+) -> f64 {
     let mut phi = 0.0;
     let mut grad = grad;
     for (v, &d) in pat.dof.iter().enumerate() {
@@ -156,10 +167,16 @@ pub(crate) enum NewtonFailure {
 impl std::fmt::Display for NewtonFailure {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            NewtonFailure::NoConvergence { iterations, last_step } => {
+            NewtonFailure::NoConvergence {
+                iterations,
+                last_step,
+            } => {
                 write!(f, "Newton did not converge in {iterations} iterations (last step {last_step:.3e} m)")
             }
-            NewtonFailure::LineSearch { iteration } => write!(f, "line search found no decrease at Newton iteration {iteration}"),
+            NewtonFailure::LineSearch { iteration } => write!(
+                f,
+                "line search found no decrease at Newton iteration {iteration}"
+            ),
             NewtonFailure::Model(m) => write!(f, "{m}"),
             NewtonFailure::Linear(m) => write!(f, "{m}"),
         }
@@ -179,37 +196,74 @@ pub(crate) fn minimize(
     lin: &LinearOptions,
     max_iter: usize,
     tol_x: f64,
+    hessian: HessianChoice,
     limiter: &mut dyn StepLimiter,
 ) -> Result<NewtonReport, NewtonFailure> {
     let mut rep = NewtonReport::default();
-    let mut tmp2 = vec![0.0; if obj.stiffness_damping > 0.0 { pat.n } else { 0 }];
+    let mut projected = hessian == HessianChoice::Projected;
+    let mut tmp2 = vec![
+        0.0;
+        if obj.stiffness_damping > 0.0 {
+            pat.n
+        } else {
+            0
+        }
+    ];
     for it in 0..max_iter {
         rep.iterations = it + 1;
         let t0 = std::time::Instant::now();
         let energy = {
             let mut asm = Assembler::new(pat, &mut buf.values, &mut buf.grad);
-            model.eval(x, true, &mut asm).map_err(|e| NewtonFailure::Model(e.to_string()))?
+            let mode = if projected {
+                Hessian::Projected
+            } else {
+                Hessian::Exact
+            };
+            model
+                .eval_with(x, mode, &mut asm)
+                .map_err(|e| NewtonFailure::Model(e.to_string()))?
         };
         rep.assembly_seconds += t0.elapsed().as_secs_f64();
         rep.energy = energy;
-        let phi = energy.total() + quadratic(obj, pat, masses, x, Some(&mut buf.grad), Some(&mut buf.values), &mut buf.tmp, &mut tmp2);
+        let phi = energy.total()
+            + quadratic(
+                obj,
+                pat,
+                masses,
+                x,
+                Some(&mut buf.grad),
+                Some(&mut buf.values),
+                &mut buf.tmp,
+                &mut tmp2,
+            );
         if !phi.is_finite() {
-            return Err(NewtonFailure::Model(format!("potential is {phi} at the start of Newton iteration {}", it + 1)));
+            return Err(NewtonFailure::Model(format!(
+                "potential is {phi} at the start of Newton iteration {}",
+                it + 1
+            )));
         }
         rep.residual = residual(pat, masses, &buf.grad);
         for (r, g) in buf.rhs.iter_mut().zip(&buf.grad) {
             *r = -g;
         }
-        solver.solve(pat, &buf.values, &buf.rhs, &mut buf.dx, lin).map_err(|e| NewtonFailure::Linear(e.0))?;
+        let shifted_before = solver.stats.regularized;
+        solver
+            .solve(pat, &buf.values, &buf.rhs, &mut buf.dx, lin)
+            .map_err(|e| NewtonFailure::Linear(e.0))?;
+        if hessian == HessianChoice::Adaptive && solver.stats.regularized > shifted_before {
+            projected = true;
+        }
         let mut slope: f64 = buf.grad.iter().zip(&buf.dx).map(|(g, d)| g * d).sum();
-        if !(slope < 0.0) {
+        if slope >= 0.0 || slope.is_nan() {
             // An old factor on an indefinite matrix can give an uphill direction: refactor.
             solver.invalidate();
             let no_reuse = LinearOptions {
                 reuse_factorization: false,
                 ..*lin
             };
-            solver.solve(pat, &buf.values, &buf.rhs, &mut buf.dx, &no_reuse).map_err(|e| NewtonFailure::Linear(e.0))?;
+            solver
+                .solve(pat, &buf.values, &buf.rhs, &mut buf.dx, &no_reuse)
+                .map_err(|e| NewtonFailure::Linear(e.0))?;
             slope = buf.grad.iter().zip(&buf.dx).map(|(g, d)| g * d).sum();
         }
         let step_max = max_abs(&buf.dx);
@@ -217,7 +271,7 @@ pub(crate) fn minimize(
             apply(pat, x, &buf.dx, 1.0);
             return Ok(rep);
         }
-        if !(slope < 0.0) {
+        if slope >= 0.0 || slope.is_nan() {
             return Err(NewtonFailure::LineSearch { iteration: it + 1 });
         }
         for (v, &d) in pat.dof.iter().enumerate() {
@@ -233,15 +287,31 @@ pub(crate) fn minimize(
             buf.trial.copy_from_slice(x);
             apply(pat, &mut buf.trial, &buf.dx, alpha);
             let t1 = std::time::Instant::now();
-            let e_trial = model.eval(&buf.trial, false, &mut NullSink).map(|e| e.total()).unwrap_or(f64::INFINITY);
+            let e_trial = model
+                .eval(&buf.trial, false, &mut NullSink)
+                .map(|e| e.total())
+                .unwrap_or(f64::INFINITY);
             rep.assembly_seconds += t1.elapsed().as_secs_f64();
-            let phi_trial = e_trial + quadratic(obj, pat, masses, &buf.trial, None, None, &mut buf.tmp, &mut tmp2);
+            let phi_trial = e_trial
+                + quadratic(
+                    obj,
+                    pat,
+                    masses,
+                    &buf.trial,
+                    None,
+                    None,
+                    &mut buf.tmp,
+                    &mut tmp2,
+                );
             if phi_trial.is_finite() && phi_trial <= phi + 1e-4 * alpha * slope {
                 accepted = true;
                 break;
             }
             // Rounding: near the minimum Φ cannot resolve the decrease; a short step is fine.
-            if phi_trial.is_finite() && alpha * step_max <= 10.0 * tol_x && phi_trial <= phi + 1e-12 * phi.abs().max(f64::MIN_POSITIVE) {
+            if phi_trial.is_finite()
+                && alpha * step_max <= 10.0 * tol_x
+                && phi_trial <= phi + 1e-12 * phi.abs().max(f64::MIN_POSITIVE)
+            {
                 accepted = true;
                 break;
             }
@@ -254,6 +324,9 @@ pub(crate) fn minimize(
                 return Ok(rep);
             }
             return Err(NewtonFailure::LineSearch { iteration: it + 1 });
+        }
+        if hessian == HessianChoice::Adaptive && alpha < 1.0 {
+            projected = true;
         }
         x.copy_from_slice(&buf.trial);
         // Only a small full Newton step means convergence; a short step after backtracking

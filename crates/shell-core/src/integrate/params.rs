@@ -26,10 +26,16 @@ pub enum Integrator {
 
 impl Integrator {
     /// Average-acceleration Newmark (β = 1/4, γ = 1/2).
-    pub const NEWMARK: Integrator = Integrator::Newmark { beta: 0.25, gamma: 0.5 };
+    pub const NEWMARK: Integrator = Integrator::Newmark {
+        beta: 0.25,
+        gamma: 0.5,
+    };
     /// Damped Newmark (γ = 0.6, β = (γ + 1/2)²/4, the usual choice that keeps it
     /// unconditionally stable).
-    pub const NEWMARK_DAMPED: Integrator = Integrator::Newmark { beta: 0.3025, gamma: 0.6 };
+    pub const NEWMARK_DAMPED: Integrator = Integrator::Newmark {
+        beta: 0.3025,
+        gamma: 0.6,
+    };
 
     /// Parses a name: `backward-euler`, `newmark`, `newmark-damped`, `quasi-static`,
     /// `explicit-euler`, `symplectic-euler`.
@@ -66,7 +72,10 @@ impl Integrator {
 
     /// True for the explicit baselines.
     pub fn is_explicit(&self) -> bool {
-        matches!(self, Integrator::ExplicitEuler | Integrator::SymplecticEuler)
+        matches!(
+            self,
+            Integrator::ExplicitEuler | Integrator::SymplecticEuler
+        )
     }
 }
 
@@ -100,8 +109,25 @@ pub struct SolverParams {
     /// A sub-step whose elastic + kinetic energy grows by more than this factor (beyond the
     /// work of loads and rest-angle changes) is a blow-up.
     pub blowup_factor: f64,
+    /// Which element Hessians Newton uses: [`HessianChoice::Adaptive`] (the default) takes
+    /// the exact Hessian and switches to the projected (positive-semidefinite) one for the
+    /// rest of a sub-step once an iteration needed a diagonal shift or backtracked.
+    pub hessian: HessianChoice,
     /// The linear solver.
     pub linear: LinearOptions,
+}
+
+/// Element Hessians for Newton.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Default)]
+pub enum HessianChoice {
+    /// Exact Hessians (quadratic convergence near the solution; may need regularisation).
+    Exact,
+    /// Positive-semidefinite per element ([`crate::Hessian::Projected`]): robust far from
+    /// equilibrium, linear convergence where hinges stay far from their rest angle.
+    Projected,
+    /// Exact until an iteration needs a shift or a backtrack, then projected.
+    #[default]
+    Adaptive,
 }
 
 impl SolverParams {
@@ -110,11 +136,19 @@ impl SolverParams {
         SolverParams {
             integrator,
             damping: Damping::default(),
-            max_newton_iterations: 40,
+            // Flaps of stiff paper rotating under a crease torque take Newton tens of
+            // iterations (the quadratic model of a rotation holds only over a tiny range when
+            // membrane stiffness dwarfs bending); the equilibrium from a flat start, more.
+            max_newton_iterations: if integrator == Integrator::QuasiStatic {
+                300
+            } else {
+                100
+            },
             step_tolerance: 1e-6,
             adaptive: !integrator.is_explicit(),
             min_substep_fraction: 1.0 / 1024.0,
             blowup_factor: 100.0,
+            hessian: HessianChoice::default(),
             linear: LinearOptions::default(),
         }
     }
@@ -126,18 +160,29 @@ impl SolverParams {
     pub fn validate(&self) -> Result<(), String> {
         if let Integrator::Newmark { beta, gamma } = self.integrator {
             if !(beta > 0.0 && beta <= 0.5 && (0.5..=1.0).contains(&gamma)) {
-                return Err(format!("Newmark needs 0 < β ≤ 1/2 and 1/2 ≤ γ ≤ 1, got β = {beta}, γ = {gamma}"));
+                return Err(format!(
+                    "Newmark needs 0 < β ≤ 1/2 and 1/2 ≤ γ ≤ 1, got β = {beta}, γ = {gamma}"
+                ));
             }
         }
         let d = &self.damping;
         if !(d.mass >= 0.0 && d.stiffness >= 0.0 && d.mass.is_finite() && d.stiffness.is_finite()) {
-            return Err(format!("damping must be finite and non-negative, got α = {}, β = {}", d.mass, d.stiffness));
+            return Err(format!(
+                "damping must be finite and non-negative, got α = {}, β = {}",
+                d.mass, d.stiffness
+            ));
         }
         if self.max_newton_iterations == 0 {
             return Err("max_newton_iterations must be at least 1".into());
         }
-        if !(self.step_tolerance > 0.0 && self.min_substep_fraction > 0.0 && self.min_substep_fraction <= 1.0 && self.blowup_factor > 1.0) {
-            return Err("tolerances must be positive (min_substep_fraction ≤ 1, blowup_factor > 1)".into());
+        if !(self.step_tolerance > 0.0
+            && self.min_substep_fraction > 0.0
+            && self.min_substep_fraction <= 1.0
+            && self.blowup_factor > 1.0)
+        {
+            return Err(
+                "tolerances must be positive (min_substep_fraction ≤ 1, blowup_factor > 1)".into(),
+            );
         }
         Ok(())
     }

@@ -67,7 +67,8 @@ impl Workspace {
         };
         if !fresh {
             let (dof, nd) = pins.dof_map(n);
-            let pat = Pattern::new(model, x, dof, nd).map_err(|e| StepError::Invalid(e.to_string()))?;
+            let pat =
+                Pattern::new(model, x, dof, nd).map_err(|e| StepError::Invalid(e.to_string()))?;
             let solver = LinearSolver::new(&pat).map_err(|e| StepError::Invalid(e.0))?;
             self.buffers = Some(Buffers::new(&pat, n));
             self.pattern = Some(pat);
@@ -100,9 +101,15 @@ pub fn step(
 ) -> Result<StepDiagnostics, StepError> {
     params.validate().map_err(StepError::Invalid)?;
     if !(dt > 0.0 && dt.is_finite()) {
-        return Err(StepError::Invalid(format!("time step {dt} must be positive and finite")));
+        return Err(StepError::Invalid(format!(
+            "time step {dt} must be positive and finite"
+        )));
     }
-    if state.len() != model.n_vertices() || pins.len() > model.n_vertices() && pins.count() > 0 && (model.n_vertices()..pins.len()).any(|v| pins.is_pinned(v)) {
+    if state.len() != model.n_vertices()
+        || pins.len() > model.n_vertices()
+            && pins.count() > 0
+            && (model.n_vertices()..pins.len()).any(|v| pins.is_pinned(v))
+    {
         return Err(StepError::Invalid(format!(
             "state has {} vertices, pins {}, the model {}",
             state.len(),
@@ -111,7 +118,9 @@ pub fn step(
         )));
     }
     if !state.is_finite() {
-        return Err(StepError::Invalid("the state holds NaN or infinite values".into()));
+        return Err(StepError::Invalid(
+            "the state holds NaN or infinite values".into(),
+        ));
     }
     ws.prepare(model, pins, &state.x)?;
     let t_end = state.t + dt;
@@ -130,6 +139,7 @@ pub fn step(
         let outcome = substep(params, model, state, pins, schedule, h, ws, floor);
         match outcome {
             Ok(iters) => {
+                model.update_angle_branches(&state.x);
                 diag.substeps += 1;
                 diag.min_substep = diag.min_substep.min(h);
                 diag.newton_iterations += iters.0;
@@ -164,11 +174,15 @@ pub fn step(
     diag.solve_seconds = stats.solve_seconds - stats0.solve_seconds;
     diag.t = state.t;
     let mut g = GradientSink::new(state.len());
-    diag.energy = model.eval(&state.x, false, &mut g).map_err(|e| StepError::Invalid(e.to_string()))?;
+    diag.energy = model
+        .eval(&state.x, false, &mut g)
+        .map_err(|e| StepError::Invalid(e.to_string()))?;
     // The physical residual: net force per mass on free vertices.
     diag.residual = (0..state.len())
         .filter(|&v| !pins.is_pinned(v))
-        .map(|v| Vec3::new(g.grad[3 * v], g.grad[3 * v + 1], g.grad[3 * v + 2]).norm() / ws.masses[v])
+        .map(|v| {
+            Vec3::new(g.grad[3 * v], g.grad[3 * v + 1], g.grad[3 * v + 2]).norm() / ws.masses[v]
+        })
         .fold(0.0, f64::max);
     diag.kinetic = state.kinetic_energy(&ws.masses);
     Ok(diag)
@@ -177,7 +191,10 @@ pub fn step(
 /// Elastic + kinetic energy, and the potential of loads.
 fn energies(model: &ShellModel, state: &State, masses: &[f64]) -> (f64, f64) {
     match model.energy(&state.x) {
-        Ok(e) => (e.stretch + e.bend + e.crease + state.kinetic_energy(masses), e.gravity + e.external),
+        Ok(e) => (
+            e.stretch + e.bend + e.crease + state.kinetic_energy(masses),
+            e.gravity + e.external,
+        ),
         Err(_) => (f64::NAN, f64::NAN),
     }
 }
@@ -202,8 +219,16 @@ fn substep(
     let (e0, v0) = energies(model, state, &masses);
     let out = match params.integrator {
         Integrator::ExplicitEuler | Integrator::SymplecticEuler => {
-            explicit_substep(model, &masses, pins, state, h, params.damping.mass, params.integrator == Integrator::SymplecticEuler)
-                .map_err(|e| e.to_string())?;
+            explicit_substep(
+                model,
+                &masses,
+                pins,
+                state,
+                h,
+                params.damping.mass,
+                params.integrator == Integrator::SymplecticEuler,
+            )
+            .map_err(|e| e.to_string())?;
             (1, 0, 0.0, 0.0)
         }
         _ => implicit_substep(params, model, state, pins, h, ws)?,
@@ -240,13 +265,27 @@ fn implicit_substep(
     let buf = ws.buffers.as_mut().expect("prepared");
     let masses = &ws.masses;
     let d = params.damping;
-    let (inertia, x_hat, mass_damping, stiffness_damping, x_bar): (f64, Vec<Vec3>, f64, f64, Vec<Vec3>) = match params.integrator {
+    let (inertia, x_hat, mass_damping, stiffness_damping, x_bar): (
+        f64,
+        Vec<Vec3>,
+        f64,
+        f64,
+        Vec<Vec3>,
+    ) = match params.integrator {
         Integrator::BackwardEuler => {
             let xh: Vec<Vec3> = (0..n).map(|v| state.x[v] + h * state.v[v]).collect();
-            (1.0 / (h * h), xh, d.mass / h, d.stiffness / h, state.x.clone())
+            (
+                1.0 / (h * h),
+                xh,
+                d.mass / h,
+                d.stiffness / h,
+                state.x.clone(),
+            )
         }
         Integrator::Newmark { beta, gamma } => {
-            let xh: Vec<Vec3> = (0..n).map(|v| state.x[v] + h * state.v[v] + h * h * (0.5 - beta) * state.a[v]).collect();
+            let xh: Vec<Vec3> = (0..n)
+                .map(|v| state.x[v] + h * state.v[v] + h * h * (0.5 - beta) * state.a[v])
+                .collect();
             let xb: Vec<Vec3> = (0..n)
                 .map(|v| {
                     let vstar = state.v[v] + h * (1.0 - gamma) * state.a[v];
@@ -264,7 +303,9 @@ fn implicit_substep(
         let mut vals = vec![0.0; pat.nnz()];
         let mut g = vec![0.0; pat.n];
         let mut asm = Assembler::new(pat, &mut vals, &mut g);
-        model.eval(&state.x, true, &mut asm).map_err(|e| e.to_string())?;
+        model
+            .eval(&state.x, true, &mut asm)
+            .map_err(|e| e.to_string())?;
         Some(vals)
     } else {
         None
@@ -279,7 +320,11 @@ fn implicit_substep(
     };
     let x_old = state.x.clone();
     // Start from the inertial prediction (static: the current shape); pins at their targets.
-    let mut x = if params.integrator == Integrator::QuasiStatic { state.x.clone() } else { x_hat.clone() };
+    let mut x = if params.integrator == Integrator::QuasiStatic {
+        state.x.clone()
+    } else {
+        x_hat.clone()
+    };
     for (v, xv) in x.iter_mut().enumerate() {
         if let Some(t) = pins.target(v) {
             *xv = t;
@@ -297,6 +342,7 @@ fn implicit_substep(
         &params.linear,
         params.max_newton_iterations,
         params.step_tolerance * scale,
+        params.hessian,
         &mut NoLimit,
     )
     .map_err(|f| f.to_string())?;
@@ -309,12 +355,19 @@ fn implicit_substep(
             }
             Integrator::Newmark { beta, gamma } => {
                 let an = (x[v] - x_hat[v]) / (beta * h * h);
-                (state.v[v] + h * ((1.0 - gamma) * state.a[v] + gamma * an), an)
+                (
+                    state.v[v] + h * ((1.0 - gamma) * state.a[v] + gamma * an),
+                    an,
+                )
             }
             _ => (Vec3::zeros(), Vec3::zeros()),
         };
         if pins.is_pinned(v) {
-            state.v[v] = if params.integrator == Integrator::QuasiStatic { Vec3::zeros() } else { (x[v] - x_old[v]) / h };
+            state.v[v] = if params.integrator == Integrator::QuasiStatic {
+                Vec3::zeros()
+            } else {
+                (x[v] - x_old[v]) / h
+            };
             state.a[v] = Vec3::zeros();
         } else {
             state.v[v] = vn;
@@ -322,7 +375,12 @@ fn implicit_substep(
         }
     }
     state.x = x;
-    Ok((rep.iterations, rep.backtracks, rep.residual, rep.assembly_seconds))
+    Ok((
+        rep.iterations,
+        rep.backtracks,
+        rep.residual,
+        rep.assembly_seconds,
+    ))
 }
 
 /// Mean rest edge length of the model's faces (the length scale of tolerances).
@@ -380,7 +438,10 @@ pub fn settle(
     mut on_step: impl FnMut(&State, &StepDiagnostics),
 ) -> Result<SettleReport, StepError> {
     let rp = model.rest_positions();
-    let (lo, hi) = rp.iter().fold((Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)), |(lo, hi), p| (lo.inf(p), hi.sup(p)));
+    let (lo, hi) = rp.iter().fold(
+        (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    );
     let size = (hi - lo).norm().max(f64::MIN_POSITIVE);
     let t0 = state.t;
     let mut steps = 0;
