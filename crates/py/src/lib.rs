@@ -15,7 +15,8 @@ type FlatMesh = (Vec<[f64; 2]>, Vec<[u32; 3]>);
 #[pyo3(signature = (width, height, edge_length=None))]
 fn rectangle_mesh(width: f64, height: f64, edge_length: Option<f64>) -> PyResult<FlatMesh> {
     let res = edge_length.map_or(Resolution::Minimal, Resolution::EdgeLength);
-    let mesh = Mesh::rectangle(width, height, res).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let mesh =
+        Mesh::rectangle(width, height, res).map_err(|e| PyValueError::new_err(e.to_string()))?;
     let faces = mesh.triangles().iter().map(|t| t.map(|v| v.0)).collect();
     Ok((mesh.uvs().to_vec(), faces))
 }
