@@ -1,1 +1,82 @@
+//! The `shellfold` command line as a library: [`run`] parses arguments and executes a
+//! command, so tests (and the Python package) call exactly what the binary does.
+//!
+//! Commands so far: `inspect` (read a FOLD crease pattern and report it) and `sheet` (write
+//! a triangulated sheet as FOLD). Fold scripts, recordings and images come with the engine.
 
+mod commands;
+
+use std::ffi::OsString;
+use std::io::Write;
+
+use clap::{Parser, Subcommand};
+
+/// Exit status for bad input (a file that cannot be read or is malformed, bad arguments).
+pub const EXIT_BAD_INPUT: u8 = 2;
+/// Exit status when a simulation fails.
+pub const EXIT_FAILED: u8 = 1;
+
+/// Folds origami in a thin-shell simulation.
+#[derive(Parser, Debug)]
+#[command(name = "shellfold", version, about)]
+pub struct Cli {
+    /// The command.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// A `shellfold` command.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Read a FOLD crease pattern and report its mesh and creases.
+    Inspect(commands::inspect::Args),
+    /// Write a triangulated rectangular sheet as a FOLD file.
+    Sheet(commands::sheet::Args),
+}
+
+/// A failure with the exit status it maps to.
+#[derive(Debug, thiserror::Error)]
+#[error("{message}")]
+pub struct CliError {
+    /// What went wrong, naming the file or argument.
+    pub message: String,
+    /// The process exit status.
+    pub status: u8,
+}
+
+impl CliError {
+    pub(crate) fn bad_input(message: impl Into<String>) -> CliError {
+        CliError {
+            message: message.into(),
+            status: EXIT_BAD_INPUT,
+        }
+    }
+}
+
+/// Parses `args` (the first is the program name) and runs the command, writing its report
+/// to `out`. Returns the exit status: 0 on success, [`EXIT_BAD_INPUT`] for bad input or
+/// arguments (the message goes to `err`).
+pub fn run<I, T>(args: I, out: &mut dyn Write, err: &mut dyn Write) -> u8
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = write!(err, "{e}");
+            return if e.use_stderr() { EXIT_BAD_INPUT } else { 0 };
+        }
+    };
+    let res = match &cli.command {
+        Command::Inspect(a) => commands::inspect::run(a, out),
+        Command::Sheet(a) => commands::sheet::run(a, out),
+    };
+    match res {
+        Ok(()) => 0,
+        Err(e) => {
+            let _ = writeln!(err, "error: {e}");
+            e.status
+        }
+    }
+}

@@ -1,1 +1,12 @@
-fn main() {}
+//! The `shellfold` binary: a thin shell over [`shellfold_cli::run`].
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let code = shellfold_cli::run(
+        std::env::args_os(),
+        &mut std::io::stdout(),
+        &mut std::io::stderr(),
+    );
+    ExitCode::from(code)
+}

@@ -24,11 +24,14 @@ use crate::assembly::{sym_matvec, Pattern};
 /// How the linear systems are solved.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct LinearOptions {
-    /// Reuse the last numeric factorisation as a CG preconditioner while it works.
+    /// Reuse the last numeric factorisation as a CG preconditioner while it pays: CG gives
+    /// up (and the matrix is refactored) once its time exceeds half of what a factorisation
+    /// costs, measured as the run goes.
     pub reuse_factorization: bool,
     /// CG iterations allowed before giving up on the old factor and refactoring.
     pub max_cg_iterations: usize,
-    /// Relative residual CG must reach.
+    /// Relative residual CG must reach. Newton needs only an approximate direction (the line
+    /// search guards the step), so this is loose.
     pub cg_tolerance: f64,
 }
 
@@ -36,8 +39,8 @@ impl Default for LinearOptions {
     fn default() -> Self {
         LinearOptions {
             reuse_factorization: true,
-            max_cg_iterations: 25,
-            cg_tolerance: 1e-6,
+            max_cg_iterations: 20,
+            cg_tolerance: 1e-3,
         }
     }
 }
@@ -74,6 +77,8 @@ pub struct LinearSolver {
     pub stats: LinearStats,
     /// CG iterations of the last reuse (a refactor is forced when it grows).
     last_cg: usize,
+    /// Running mean of one numeric factorisation's time (s), the budget PCG must beat.
+    factor_time: f64,
 }
 
 /// The linear solve failed even with regularisation.
@@ -111,6 +116,7 @@ impl LinearSolver {
                 ..LinearStats::default()
             },
             last_cg: 0,
+            factor_time: 0.0,
         })
     }
 
@@ -155,6 +161,12 @@ impl LinearSolver {
                 Default::default(),
             );
             self.stats.factorizations += 1;
+            let dt = t0.elapsed().as_secs_f64() / (attempt + 1) as f64;
+            self.factor_time = if self.factor_time == 0.0 {
+                dt
+            } else {
+                0.8 * self.factor_time + 0.2 * dt
+            };
             if res.is_ok() {
                 if attempt > 0 {
                     self.stats.regularized += 1;
@@ -208,12 +220,13 @@ impl LinearSolver {
             self.stats.solve_seconds += t0.elapsed().as_secs_f64();
             return Ok(());
         }
+        let f0 = self.stats.factor_seconds;
         self.factor(pat, values)?;
-        let t1 = std::time::Instant::now();
         x.copy_from_slice(b);
         self.apply_factor(x);
         self.last_cg = 0;
-        self.stats.solve_seconds += t1.elapsed().as_secs_f64();
+        // Everything but the factorisation, failed CG attempts included.
+        self.stats.solve_seconds += t0.elapsed().as_secs_f64() - (self.stats.factor_seconds - f0);
         Ok(())
     }
 
@@ -238,7 +251,14 @@ impl LinearSolver {
         let mut p = z.clone();
         let mut ap = vec![0.0; n];
         let mut rz = dot(&r, &z);
+        let start = std::time::Instant::now();
         for it in 1..=opts.max_cg_iterations {
+            if start.elapsed().as_secs_f64() > 0.5 * self.factor_time {
+                // Refactoring is cheaper from here on.
+                self.stats.cg_iterations += it - 1;
+                self.last_cg = usize::MAX;
+                return false;
+            }
             sym_matvec(pat, values, &p, &mut ap);
             let pap = dot(&p, &ap);
             if pap.is_nan() || pap <= 0.0 || !pap.is_finite() {

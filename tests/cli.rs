@@ -1,0 +1,93 @@
+//! The `shellfold` command line end to end, through the same `run` the binary calls.
+
+use std::path::PathBuf;
+
+fn patterns() -> PathBuf {
+    std::env::var_os("SHELLFOLD_PATTERNS")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+                .join("../../shared/patterns/origami-simulator")
+        })
+}
+
+fn run(args: &[&str]) -> (u8, String, String) {
+    let mut out = Vec::new();
+    let mut err = Vec::new();
+    let mut all = vec!["shellfold"];
+    all.extend_from_slice(args);
+    let code = shellfold_cli::run(all, &mut out, &mut err);
+    (
+        code,
+        String::from_utf8(out).unwrap(),
+        String::from_utf8(err).unwrap(),
+    )
+}
+
+#[test]
+fn inspect_reads_the_real_crane_pattern() {
+    let crane = patterns().join("traditional-crane.fold");
+    let (code, out, err) = run(&["inspect", crane.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("vertices 60, edges 163"), "{out}");
+    assert!(out.contains("64 mountain, 47 valley, 10 flat"), "{out}");
+    assert!(out.contains("14 boundary"), "{out}");
+    assert!(out.contains("mesh valid: yes"), "{out}");
+}
+
+#[test]
+fn inspect_errors_name_the_file_and_exit_2() {
+    let dir = std::env::temp_dir().join(format!("shellfold-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.fold");
+    std::fs::write(
+        &bad,
+        "{\n  \"file_spec\": 1.1,\n  \"vertices_coords\": [[0, 0], [1, 0]\n}\n",
+    )
+    .unwrap();
+    let (code, _, err) = run(&["inspect", bad.to_str().unwrap()]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT);
+    assert!(err.contains("bad.fold") && err.contains("line"), "{err}");
+    let missing = dir.join("missing.fold");
+    let (code, _, err) = run(&["inspect", missing.to_str().unwrap()]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT);
+    assert!(err.contains("missing.fold"), "{err}");
+    let (code, _, err) = run(&["frobnicate"]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT);
+    assert!(err.contains("frobnicate"), "{err}");
+}
+
+#[test]
+fn sheet_writes_a_fold_file_that_inspect_reads_back() {
+    let dir = std::env::temp_dir().join(format!("shellfold-sheet-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("sheet.fold");
+    let (code, out, err) = run(&[
+        "sheet",
+        "--width",
+        "0.15",
+        "--height",
+        "0.1",
+        "--edge-length",
+        "0.01",
+        "--out",
+        f.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("wrote"));
+    let (code, out, err) = run(&["inspect", f.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("mesh valid: yes"), "{out}");
+    assert!(out.contains("sheet area 0.015000"), "{out}");
+    let (code, _, err) = run(&[
+        "sheet",
+        "--width",
+        "-1",
+        "--height",
+        "0.1",
+        "--out",
+        f.to_str().unwrap(),
+    ]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT);
+    assert!(err.contains("-1"), "{err}");
+}
