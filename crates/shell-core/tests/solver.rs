@@ -469,3 +469,98 @@ fn cantilever_under_self_weight_converges_to_the_elastica() {
         last.2
     );
 }
+
+#[test]
+fn rayleigh_mass_damping_takes_energy_out_of_a_newmark_swing() {
+    let (w, h) = (0.04, 0.05);
+    let mesh = sheet(w, h, 0.01);
+    let mat = Material::preset("printer-paper").unwrap();
+    let g = Vec3::new(0.0, 0.0, -9.81);
+    let opts = ModelOptions {
+        gravity: Some(g),
+        ..ModelOptions::default()
+    };
+    let a = 10f64.to_radians();
+    let x0: Vec<Vec3> = mesh
+        .uvs()
+        .iter()
+        .map(|p| Vec3::new(p[0], (h - p[1]) * a.sin(), -(h - p[1]) * a.cos()))
+        .collect();
+    let mut swing = Vec::new();
+    for alpha in [0.0, 5.0] {
+        let mut model = ShellModel::new(&mesh, &mat, &opts).unwrap();
+        let mut state = State::at_rest(x0.clone());
+        let pins = pin_where(&mesh, &state, |p| (p[1] - h).abs() < 1e-12);
+        let mut params = SolverParams::new(Integrator::NEWMARK);
+        params.damping.mass = alpha;
+        run(
+            &params,
+            &mut model,
+            &mut state,
+            &pins,
+            &Schedule::new(),
+            0.01,
+            60,
+        )
+        .unwrap();
+        let masses = model.lumped_masses();
+        // Oscillation energy left: kinetic + potential above the hanging equilibrium.
+        let rest: f64 = mesh
+            .uvs()
+            .iter()
+            .zip(&masses)
+            .map(|(p, m)| m * 9.81 * (p[1] - h))
+            .sum();
+        swing.push(model.energy(&state.x).unwrap().total() + state.kinetic_energy(&masses) - rest);
+    }
+    assert!(
+        swing[1] < 0.5 * swing[0],
+        "damped {} vs undamped {}",
+        swing[1],
+        swing[0]
+    );
+}
+
+#[test]
+fn pins_follow_a_moving_target_exactly() {
+    let mesh = sheet(0.05, 0.05, 0.01);
+    let mat = Material::preset("printer-paper").unwrap();
+    let mut model = ShellModel::new(&mesh, &mat, &ModelOptions::default()).unwrap();
+    let mut state = State::flat(&mesh);
+    let mut pins = pin_where(&mesh, &state, |p| p[0] < 1e-12);
+    let params = SolverParams::new(Integrator::BackwardEuler);
+    let mut ws = Workspace::new();
+    for k in 1..=5 {
+        // Lift the pinned edge 2 mm per step.
+        for v in 0..mesh.n_vertices() {
+            if let Some(t) = pins.target(v) {
+                pins.pin(v, t + Vec3::new(0.0, 0.0, 0.002));
+            }
+        }
+        step(
+            &params,
+            &mut model,
+            &mut state,
+            &pins,
+            &Schedule::new(),
+            0.01,
+            &mut ws,
+        )
+        .unwrap();
+        for v in 0..mesh.n_vertices() {
+            if let Some(t) = pins.target(v) {
+                assert_eq!(state.x[v], t);
+                assert_eq!(t.z, 0.002 * k as f64);
+            }
+        }
+    }
+    assert_eq!(
+        ws.patterns_built, 1,
+        "moving a target must not rebuild the pattern"
+    );
+    let zmean = state.x.iter().map(|p| p.z).sum::<f64>() / state.len() as f64;
+    assert!(
+        zmean > 0.002,
+        "the sheet follows the lifted edge: mean z {zmean}"
+    );
+}

@@ -19,7 +19,7 @@ pub(crate) fn explicit_substep(
     model.eval(&state.x, false, &mut g)?;
     for v in 0..state.len() {
         if let Some(target) = pins.target(v) {
-            state.v[v] = (target - state.x[v]) / h;
+            state.v[v] = Vec3::zeros();
             state.x[v] = target;
             state.a[v] = Vec3::zeros();
             continue;

@@ -215,6 +215,15 @@ fn substep(
     // Rest angles of the step's end: what the implicit methods solve for. Their work on the
     // sheet shows up as elastic energy at the old positions.
     schedule.apply(model, t1).map_err(|e| e.to_string())?;
+    // Pins that moved since the last step jump to their targets now (a prescribed
+    // displacement, not motion to integrate); pinned vertices carry no velocity.
+    for v in 0..state.len() {
+        if let Some(t) = pins.target(v) {
+            state.x[v] = t;
+            state.v[v] = Vec3::zeros();
+            state.a[v] = Vec3::zeros();
+        }
+    }
     let masses = ws.masses.clone();
     let (e0, v0) = energies(model, state, &masses);
     let out = match params.integrator {
@@ -363,11 +372,7 @@ fn implicit_substep(
             _ => (Vec3::zeros(), Vec3::zeros()),
         };
         if pins.is_pinned(v) {
-            state.v[v] = if params.integrator == Integrator::QuasiStatic {
-                Vec3::zeros()
-            } else {
-                (x[v] - x_old[v]) / h
-            };
+            state.v[v] = Vec3::zeros();
             state.a[v] = Vec3::zeros();
         } else {
             state.v[v] = vn;
