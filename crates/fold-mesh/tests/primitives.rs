@@ -452,6 +452,7 @@ fn delaunay_flips_remove_slivers_after_many_folds() {
         .fold(180.0, f64::min);
     // Constrained Delaunay is optimal for the smallest angle given the crease vertices; what
     // remains comes from creases passing just outside the snap tolerance of a vertex.
+    eprintln!("smallest angle after five folds: {worst:.2}° with flips, {worst_raw:.2}° without");
     assert!(
         worst > 2.0,
         "smallest angle {worst} (without flips {worst_raw})"

@@ -103,13 +103,7 @@ impl Mesh {
         let tol_len = snap * 0.5 * (self.face_scale(fp) + self.face_scale(fq));
         let same_vertex = matches!((lp, lq), (Location::Vertex(a), Location::Vertex(b)) if a == b);
         if dist(p, q) <= tol_len.max(f64::EPSILON * norm(p).max(norm(q))) || same_vertex {
-            return Err(MeshError::ZeroLength {
-                x0: p[0],
-                y0: p[1],
-                x1: q[0],
-                y1: q[1],
-                tol: tol_len,
-            });
+            return Err(zero_length(p, q, tol_len));
         }
         // Judge the segment between the points it will really join, after snapping.
         let (sp, sq) = (self.location_point(lp, p), self.location_point(lq, q));
@@ -154,13 +148,7 @@ impl Mesh {
         let lq = self.classify(fq, q, snap);
         let vq = self.materialize(lq, &mut tr)?;
         if vq == vp {
-            return Err(MeshError::ZeroLength {
-                x0: p[0],
-                y0: p[1],
-                x1: q[0],
-                y1: q[1],
-                tol: tol_len,
-            });
+            return Err(zero_length(p, q, tol_len));
         }
 
         let (chain, vertices) = self.walk(vp, vq, snap, &mut tr).map_err(|w| seg_err(&w))?;
@@ -415,5 +403,15 @@ impl Mesh {
         Err(format!(
             "walk from {vp} to {vq} did not arrive (internal error)"
         ))
+    }
+}
+
+fn zero_length(p: P2, q: P2, tol: f64) -> MeshError {
+    MeshError::ZeroLength {
+        x0: p[0],
+        y0: p[1],
+        x1: q[0],
+        y1: q[1],
+        tol,
     }
 }
