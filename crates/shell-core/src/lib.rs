@@ -32,6 +32,7 @@ pub mod linsolve;
 mod material;
 mod model;
 mod schedule;
+mod simulation;
 mod sink;
 mod state;
 
@@ -48,6 +49,7 @@ pub use integrate::{
     Workspace,
 };
 pub use schedule::{AngleRamp, Ramp, Schedule};
+pub use simulation::{CreaseLine, SimError, Simulation};
 pub use state::State;
 
 /// A 3D vector (world positions, forces), in SI units.

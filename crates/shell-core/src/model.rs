@@ -589,6 +589,28 @@ impl ShellModel {
             .collect()
     }
 
+    /// Sets hinge `i`'s energy coefficient (J): surgery keeps the coefficients of the hinges
+    /// it does not create, so that cutting a crease leaves energy and forces unchanged.
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidOption`] for a negative or non-finite value, or a hinge out of range.
+    pub fn set_hinge_stiffness(&mut self, i: usize, stiffness: f64) -> Result<(), CoreError> {
+        self.hinge_index(i)?;
+        self.hinge_params[i]
+            .set_stiffness(stiffness)
+            .map_err(CoreError::InvalidOption)
+    }
+
+    /// Sets hinge `i`'s unwrapping branch (radians); see [`ShellModel::update_angle_branches`].
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidOption`] for a hinge out of range.
+    pub fn set_angle_branch(&mut self, i: usize, branch: f64) -> Result<(), CoreError> {
+        self.hinge_index(i)?;
+        self.hinge_params[i].set_branch(branch);
+        Ok(())
+    }
+
     /// Moves every θ-form hinge's unwrapping branch to its angle at `x`: call after each
     /// accepted step, so the energy stays continuous when a fold passes ±180°
     /// ([`crate::energy::unwrap_angle`]). The solver's step driver does.

@@ -179,6 +179,17 @@ impl HingeParams {
             branch: 0.0,
         })
     }
+    /// Sets the energy coefficient (J, ≥ 0); a simulation carries it across surgery.
+    ///
+    /// # Errors
+    /// Why, when it is negative or not finite.
+    pub fn set_stiffness(&mut self, stiffness: f64) -> Result<(), String> {
+        if !(stiffness.is_finite() && stiffness >= 0.0) {
+            return Err(format!("stiffness {stiffness} must be finite and ≥ 0"));
+        }
+        self.stiffness = stiffness;
+        Ok(())
+    }
     /// The angle the θ form unwraps towards (radians, 0 by default).
     pub fn branch(&self) -> f64 {
         self.branch

@@ -1,0 +1,519 @@
+//! The folding engine: one sheet — its mesh, rest data, state, pins and rest-angle ramps —
+//! and the operations a fold script (or a Rust or Python user) performs on it: cut creases
+//! (surgery, then state transfer, then the ramp), pin and unpin by material position, step,
+//! settle.
+//!
+//! Surgery is energy-neutral: new vertices take interpolated positions and velocities (so
+//! split triangles keep their deformation), split edges keep their rest angle, edges made
+//! inside a face get the (flat) angle they have, and Delaunay flips are allowed only where
+//! the two triangles deform alike and lie flat, so the current shape stays at rest.
+
+use std::collections::HashMap;
+
+use fold_mesh::{Crease, EdgeId, FoldId, InsertOptions, Mesh, MeshError, Transfer};
+
+use crate::energy::AngleParam;
+use crate::schedule::{AngleRamp, Ramp, Schedule};
+use crate::{
+    integrate, CoreError, EnergyBreakdown, Material, ModelOptions, Pins, SettleReport, ShellModel,
+    SolverParams, State, StepDiagnostics, StepError, Vec3, Workspace,
+};
+
+/// One crease of a fold: a straight line on the flat sheet and its target angle.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct CreaseLine {
+    /// Start, in material coordinates (m).
+    pub from: [f64; 2],
+    /// End, in material coordinates (m).
+    pub to: [f64; 2],
+    /// Target fold angle in degrees: + valley, − mountain, |angle| ≤ 180.
+    pub angle_deg: f64,
+}
+
+/// What went wrong in the engine.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// A crease line could not be cut (outside the sheet, zero length, along the outline…).
+    #[error("crease {index}: {source}")]
+    Surgery {
+        /// Which crease of the fold (0-based).
+        index: usize,
+        /// Why.
+        source: MeshError,
+    },
+    /// A bad argument (angle out of range, negative duration, …).
+    #[error("{0}")]
+    Invalid(String),
+    /// The model rejected something.
+    #[error(transparent)]
+    Model(#[from] CoreError),
+    /// Stepping failed.
+    #[error(transparent)]
+    Step(#[from] StepError),
+}
+
+/// A ramp of one edge's rest angle (kept by edge so it survives surgery).
+#[derive(Copy, Clone, Debug)]
+struct EdgeRamp {
+    edge: EdgeId,
+    from: f64,
+    to: f64,
+    start: f64,
+    duration: f64,
+    ramp: Ramp,
+}
+
+/// Per-edge hinge data carried across surgery.
+#[derive(Copy, Clone, Debug)]
+struct HingeData {
+    rest: f64,
+    param: AngleParam,
+    branch: f64,
+    stiffness: f64,
+    length: f64,
+}
+
+/// A sheet being folded.
+pub struct Simulation {
+    mesh: Mesh,
+    material: Material,
+    options: ModelOptions,
+    model: ShellModel,
+    state: State,
+    pins: Pins,
+    ramps: Vec<EdgeRamp>,
+    schedule: Schedule,
+    params: SolverParams,
+    workspace: Workspace,
+    insert: InsertOptions,
+    /// Topology version: bumped by every surgery.
+    topology: u64,
+}
+
+impl Simulation {
+    /// A flat sheet at rest at z = 0.
+    ///
+    /// # Errors
+    /// [`SimError::Model`] when the model cannot be built (bad options), [`SimError::Invalid`]
+    /// for bad solver parameters.
+    pub fn new(
+        mesh: Mesh,
+        material: Material,
+        options: ModelOptions,
+        params: SolverParams,
+    ) -> Result<Simulation, SimError> {
+        params.validate().map_err(SimError::Invalid)?;
+        let model = ShellModel::new(&mesh, &material, &options)?;
+        let state = State::flat(&mesh);
+        let pins = Pins::new(mesh.n_vertices());
+        Ok(Simulation {
+            mesh,
+            material,
+            options,
+            model,
+            state,
+            pins,
+            ramps: Vec::new(),
+            schedule: Schedule::new(),
+            params,
+            workspace: Workspace::new(),
+            insert: InsertOptions::default(),
+            topology: 0,
+        })
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+    /// The model (rest data).
+    pub fn model(&self) -> &ShellModel {
+        &self.model
+    }
+    /// The state.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+    /// The pins.
+    pub fn pins(&self) -> &Pins {
+        &self.pins
+    }
+    /// The solver parameters.
+    pub fn params(&self) -> &SolverParams {
+        &self.params
+    }
+    /// How many surgeries have changed the topology.
+    pub fn topology_version(&self) -> u64 {
+        self.topology
+    }
+    /// The current rest-angle schedule (hinge-indexed, rebuilt after each surgery).
+    pub fn schedule(&self) -> &Schedule {
+        &self.schedule
+    }
+
+    /// Energies at the current state.
+    ///
+    /// # Errors
+    /// As [`ShellModel::energy`].
+    pub fn energy(&self) -> Result<EnergyBreakdown, SimError> {
+        Ok(self.model.energy(&self.state.x)?)
+    }
+
+    /// Replaces positions and velocities (same vertex count).
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] for a wrong count or non-finite values.
+    pub fn set_state(&mut self, x: Vec<Vec3>, v: Vec<Vec3>) -> Result<(), SimError> {
+        let n = self.mesh.n_vertices();
+        if x.len() != n || v.len() != n {
+            return Err(SimError::Invalid(format!(
+                "expected {n} positions and velocities, got {} and {}",
+                x.len(),
+                v.len()
+            )));
+        }
+        if !x.iter().chain(&v).all(|p| p.iter().all(|c| c.is_finite())) {
+            return Err(SimError::Invalid(
+                "positions and velocities must be finite".into(),
+            ));
+        }
+        self.state.x = x;
+        self.state.v = v;
+        self.state.a = vec![Vec3::zeros(); n];
+        self.model.update_angle_branches(&self.state.x);
+        Ok(())
+    }
+
+    /// Makes the current bending the rest bending of every plain (non-crease) hinge: the paper
+    /// is curled and stays so (the paper's curved sheets). Creases keep their ramps.
+    ///
+    /// # Errors
+    /// As [`ShellModel::set_rest_angle`] (a tan-form hinge at ±180°).
+    pub fn set_plain_rest_angles_to_current(&mut self) -> Result<(), SimError> {
+        let angles = self.model.angles(&self.state.x);
+        for (i, a) in angles.into_iter().enumerate() {
+            if !self.model.is_crease(i) {
+                self.model.set_rest_angle(i, a)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Cuts the crease lines into the sheet and ramps them together from their current rest
+    /// angle to their targets over `duration` seconds starting now (the paper's gradual
+    /// folding; several creases at once make reverse folds). Returns the fold id of each.
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] for |angle| > 180° or a bad duration; [`SimError::Surgery`]
+    /// naming the crease that cannot be cut. A failed crease leaves the sheet as it was before
+    /// this call's failing crease (earlier creases of the call stay cut but unscheduled).
+    pub fn fold(
+        &mut self,
+        creases: &[CreaseLine],
+        duration: f64,
+        ramp: Ramp,
+        param: AngleParam,
+    ) -> Result<Vec<FoldId>, SimError> {
+        if !(duration >= 0.0 && duration.is_finite()) {
+            return Err(SimError::Invalid(format!(
+                "fold duration {duration} s must be finite and ≥ 0"
+            )));
+        }
+        for (i, c) in creases.iter().enumerate() {
+            if !(c.angle_deg.is_finite() && c.angle_deg.abs() <= 180.0) {
+                return Err(SimError::Invalid(format!(
+                    "crease {i}: angle {}° is outside [−180°, 180°]",
+                    c.angle_deg
+                )));
+            }
+            if param == AngleParam::Tan && c.angle_deg.abs() >= 180.0 {
+                return Err(SimError::Invalid(format!(
+                    "crease {i}: the 2 tan(θ/2) form cannot fold to ±180° (use at most 179.9°)"
+                )));
+            }
+        }
+        let mut ids = Vec::new();
+        let now = self.state.t;
+        for (i, c) in creases.iter().enumerate() {
+            let id = self.mesh.new_fold_id();
+            let chain = self
+                .cut(c, id)
+                .map_err(|source| SimError::Surgery { index: i, source })?;
+            ids.push(id);
+            // Ramp now, so that a later crease of the same call that splits these edges carries
+            // the ramp onto both pieces.
+            let target = c.angle_deg.to_radians();
+            for e in chain {
+                let from = self.model_rest_of_edge(e);
+                self.ramps.push(EdgeRamp {
+                    edge: e,
+                    from,
+                    to: target,
+                    start: now,
+                    duration,
+                    ramp,
+                });
+                if let Some(h) = self.hinge_of_edge(e) {
+                    self.model.set_angle_param(h, param)?;
+                }
+            }
+        }
+        self.rebuild_schedule()?;
+        Ok(ids)
+    }
+
+    /// Cuts one crease and carries everything across; returns the chain of edges.
+    fn cut(&mut self, c: &CreaseLine, id: FoldId) -> Result<Vec<EdgeId>, MeshError> {
+        // Hinge data by edge before surgery.
+        let angles = self.model.angles(&self.state.x);
+        let mut by_edge: HashMap<EdgeId, HingeData> = HashMap::new();
+        for (i, h) in self.model.hinges().iter().enumerate() {
+            let p = self.model.hinge_params(i);
+            by_edge.insert(
+                h.edge,
+                HingeData {
+                    rest: self.model.rest_angles()[i],
+                    param: p.param(),
+                    branch: angles[i],
+                    stiffness: p.stiffness(),
+                    length: self.mesh.edge_length(h.edge),
+                },
+            );
+        }
+        // Cut without flips, carry the state to the new vertices, then flip where neutral.
+        let opts = InsertOptions {
+            delaunay: false,
+            ..self.insert
+        };
+        let mut ins =
+            self.mesh
+                .insert_segment(c.from, c.to, Crease::new(id, c.angle_deg), &opts)?;
+        self.transfer(&ins.transfer);
+        if self.insert.delaunay {
+            let mut seeds: Vec<EdgeId> = ins.transfer.new_edges.clone();
+            for &v in &ins.vertices {
+                for h in self.mesh.outgoing(v) {
+                    seeds.push(h.edge());
+                    seeds.push(self.mesh.next(h).edge());
+                }
+            }
+            let x = &self.state.x;
+            let mut filter = |m: &Mesh, e: EdgeId| neutral_flip(m, x, e);
+            let flipped = self.mesh.make_delaunay(seeds, &mut filter);
+            ins.transfer.flipped_edges.extend(flipped);
+        }
+        // Rebuild the rest data for the new mesh and carry hinge data over.
+        let model = ShellModel::new(&self.mesh, &self.material, &self.options)
+            .map_err(|e| MeshError::Invalid(e.to_string()))?;
+        self.model = model;
+        let split: HashMap<EdgeId, EdgeId> = ins
+            .transfer
+            .split_edges
+            .iter()
+            .map(|&(old, new)| (new, old))
+            .collect();
+        let flipped: std::collections::HashSet<EdgeId> =
+            ins.transfer.flipped_edges.iter().copied().collect();
+        let angles = self.model.angles(&self.state.x);
+        for (i, &angle) in angles.iter().enumerate() {
+            let e = self.model.hinges()[i].edge;
+            // A split piece inherits from the edge it was cut from (chains of splits too).
+            let mut src = e;
+            while let Some(&o) = split.get(&src) {
+                src = o;
+            }
+            let data = if flipped.contains(&e) {
+                None
+            } else {
+                by_edge.get(&src).copied()
+            };
+            match data {
+                Some(d) => {
+                    // The old coefficient, shared by length among the pieces of a split
+                    // edge: the discretisation of the bending energy stays what it was, so
+                    // energy and forces do not change (the formula's coefficient would, as
+                    // the faces beside an edge shrink).
+                    let share = if d.length > 0.0 {
+                        self.mesh.edge_length(e) / d.length
+                    } else {
+                        1.0
+                    };
+                    self.model
+                        .set_hinge_stiffness(i, d.stiffness * share)
+                        .map_err(|e| MeshError::Invalid(e.to_string()))?;
+                    self.model
+                        .set_angle_branch(i, d.branch)
+                        .map_err(|e| MeshError::Invalid(e.to_string()))?;
+                    let _ = self.model.set_angle_param(i, d.param);
+                    self.model
+                        .set_rest_angle(i, d.rest)
+                        .map_err(|e| MeshError::Invalid(e.to_string()))?;
+                }
+                None => {
+                    // New or flipped hinge: at rest in the current shape.
+                    self.model
+                        .set_angle_branch(i, angle)
+                        .map_err(|e| MeshError::Invalid(e.to_string()))?;
+                    self.model
+                        .set_rest_angle(i, angle)
+                        .map_err(|e| MeshError::Invalid(e.to_string()))?;
+                }
+            }
+        }
+        // Ramps of split edges continue on both pieces.
+        let mut extra = Vec::new();
+        for r in &self.ramps {
+            for &(old, new) in &ins.transfer.split_edges {
+                if r.edge == old {
+                    extra.push(EdgeRamp { edge: new, ..*r });
+                }
+            }
+        }
+        self.ramps.extend(extra);
+        self.workspace.invalidate();
+        self.topology += 1;
+        Ok(ins.chain)
+    }
+
+    /// Carries positions, velocities, accelerations and pins to new vertices.
+    fn transfer(&mut self, tr: &Transfer) {
+        let lerp = |acc: &Vec3, x: &Vec3, w: f64| acc + x * w;
+        tr.apply_to_vertices(&mut self.state.x, Vec3::zeros(), lerp);
+        tr.apply_to_vertices(&mut self.state.v, Vec3::zeros(), lerp);
+        tr.apply_to_vertices(&mut self.state.a, Vec3::zeros(), lerp);
+        let n = self.mesh.n_vertices();
+        self.pins.resize(n);
+        // A vertex made between pinned vertices is held too (a pinned edge stays rigid).
+        for nv in &tr.new_vertices {
+            if nv.from.iter().all(|&(s, _)| self.pins.is_pinned(s.idx())) {
+                let t = nv.from.iter().fold(Vec3::zeros(), |acc, &(s, w)| {
+                    acc + self.pins.target(s.idx()).unwrap_or_default() * w
+                });
+                self.pins.pin(nv.vertex.idx(), t);
+            }
+        }
+    }
+
+    fn hinge_of_edge(&self, e: EdgeId) -> Option<usize> {
+        self.model.hinges().iter().position(|h| h.edge == e)
+    }
+
+    fn model_rest_of_edge(&self, e: EdgeId) -> f64 {
+        self.hinge_of_edge(e)
+            .map_or(0.0, |h| self.model.rest_angles()[h])
+    }
+
+    /// Regenerates the hinge-indexed schedule from the edge ramps.
+    fn rebuild_schedule(&mut self) -> Result<(), SimError> {
+        let index: HashMap<EdgeId, usize> = self
+            .model
+            .hinges()
+            .iter()
+            .enumerate()
+            .map(|(i, h)| (h.edge, i))
+            .collect();
+        let mut s = Schedule::new();
+        for r in &self.ramps {
+            if let Some(&h) = index.get(&r.edge) {
+                s.push(AngleRamp {
+                    hinge: h,
+                    from: r.from,
+                    to: r.to,
+                    start: r.start,
+                    duration: r.duration,
+                    ramp: r.ramp,
+                })?;
+            }
+        }
+        self.schedule = s;
+        Ok(())
+    }
+
+    /// Pins the vertices selected by `select(uv)` where they are now.
+    pub fn pin_where(&mut self, select: impl Fn([f64; 2]) -> bool) -> usize {
+        let mut k = 0;
+        for v in self.mesh.vertices() {
+            if select(self.mesh.uv(v)) {
+                self.pins.pin(v.idx(), self.state.x[v.idx()]);
+                k += 1;
+            }
+        }
+        k
+    }
+
+    /// Releases the vertices selected by `select(uv)`.
+    pub fn unpin_where(&mut self, select: impl Fn([f64; 2]) -> bool) -> usize {
+        let mut k = 0;
+        for v in self.mesh.vertices() {
+            if select(self.mesh.uv(v)) && self.pins.is_pinned(v.idx()) {
+                self.pins.unpin(v.idx());
+                k += 1;
+            }
+        }
+        k
+    }
+
+    /// Advances by `dt`.
+    ///
+    /// # Errors
+    /// As [`integrate::step`].
+    pub fn step(&mut self, dt: f64) -> Result<StepDiagnostics, SimError> {
+        Ok(integrate::step(
+            &self.params,
+            &mut self.model,
+            &mut self.state,
+            &self.pins,
+            &self.schedule,
+            dt,
+            &mut self.workspace,
+        )?)
+    }
+
+    /// Steps by `dt` until equilibrium or `max_time` (see [`integrate::settle`]).
+    ///
+    /// # Errors
+    /// As [`integrate::settle`].
+    pub fn settle(
+        &mut self,
+        dt: f64,
+        max_time: f64,
+        on_step: impl FnMut(&State, &StepDiagnostics),
+    ) -> Result<SettleReport, SimError> {
+        Ok(integrate::settle(
+            &self.params,
+            &mut self.model,
+            &mut self.state,
+            &self.pins,
+            &self.schedule,
+            dt,
+            max_time,
+            &mut self.workspace,
+            on_step,
+        )?)
+    }
+}
+
+/// A flip is energy-neutral when the quadrilateral is flat in 3D and both triangles have the
+/// same deformation gradient (then the new triangles inherit it too).
+fn neutral_flip(m: &Mesh, x: &[Vec3], e: EdgeId) -> bool {
+    let h = e.halfedge();
+    let a = m.origin(h);
+    let b = m.head(h);
+    let c = m.origin(m.next(m.next(h)));
+    let d = m.origin(m.next(m.next(h.twin())));
+    let f = |p: fold_mesh::VertexId,
+             q: fold_mesh::VertexId,
+             r: fold_mesh::VertexId|
+     -> Option<nalgebra::Matrix3x2<f64>> {
+        let (up, uq, ur) = (m.uv(p), m.uv(q), m.uv(r));
+        let dm = nalgebra::Matrix2::new(uq[0] - up[0], ur[0] - up[0], uq[1] - up[1], ur[1] - up[1]);
+        let dm_inv = dm.try_inverse()?;
+        let ds =
+            nalgebra::Matrix3x2::from_columns(&[x[q.idx()] - x[p.idx()], x[r.idx()] - x[p.idx()]]);
+        Some(ds * dm_inv)
+    };
+    match (f(a, b, c), f(b, a, d)) {
+        (Some(f1), Some(f2)) => (f1 - f2).norm() <= 1e-9 * f1.norm().max(1.0),
+        _ => false,
+    }
+}

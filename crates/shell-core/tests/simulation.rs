@@ -1,0 +1,252 @@
+//! The folding engine: surgery is energy-neutral, folds reach their targets, state follows.
+
+use fold_mesh::{Mesh, Resolution};
+use shell_core::{
+    energy::AngleParam, CreaseLine, GradientSink, Integrator, Material, ModelOptions, Ramp,
+    Simulation, SolverParams,
+};
+
+fn sim(integrator: Integrator) -> Simulation {
+    let mesh = Mesh::rectangle(0.1, 0.1, Resolution::EdgeLength(0.01)).unwrap();
+    Simulation::new(
+        mesh,
+        Material::preset("kami").unwrap(),
+        ModelOptions::default(),
+        SolverParams::new(integrator),
+    )
+    .unwrap()
+}
+
+fn energy_and_forces(s: &Simulation) -> (f64, Vec<f64>) {
+    let mut g = GradientSink::new(s.mesh().n_vertices());
+    let e = s.model().eval(&s.state().x, false, &mut g).unwrap();
+    (e.total(), g.grad)
+}
+
+#[test]
+fn cutting_a_crease_into_a_flat_sheet_changes_no_energy_or_force() {
+    let mut s = sim(Integrator::BackwardEuler);
+    let (e0, _) = energy_and_forces(&s);
+    s.fold(
+        &[CreaseLine {
+            from: [0.0, 0.031],
+            to: [0.1, 0.077],
+            angle_deg: 90.0,
+        }],
+        1.0,
+        Ramp::Linear,
+        AngleParam::Theta,
+    )
+    .unwrap();
+    s.mesh().validate().unwrap();
+    let (e1, g1) = energy_and_forces(&s);
+    // Positions equal material coordinates up to the rounding of each face's inverse.
+    assert!(e0 <= 1e-20, "{e0}");
+    // New vertices are interpolated in floating point: rounding-level strain only.
+    let d = s.model().material().bending_stiffness();
+    assert!(e1 <= 1e-12 * d * 0.01, "energy {e1}");
+    let m = s.model().material();
+    let membrane_scale = m.youngs_modulus() * m.thickness() * 0.01;
+    let fmax = g1.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+    assert!(fmax <= 1e-12 * membrane_scale, "forces {fmax} N");
+}
+
+#[test]
+fn cutting_a_crease_into_curled_paper_at_rest_changes_no_energy_or_force() {
+    // Curled paper (the paper's curved sheets): rolled onto a cylinder of radius 8 cm, the
+    // curl made the rest shape, a crease folded in, at rest; then a second crease is cut.
+    let mut s = sim(Integrator::QuasiStatic);
+    let r = 0.08;
+    let x: Vec<_> = s
+        .state()
+        .x
+        .iter()
+        .map(|p| shell_core::Vec3::new(r * (p.x / r).sin(), p.y, r * (1.0 - (p.x / r).cos())))
+        .collect();
+    let v = vec![shell_core::Vec3::zeros(); x.len()];
+    s.set_state(x, v).unwrap();
+    s.set_plain_rest_angles_to_current().unwrap();
+    s.pin_where(|p| p[1] < 0.02);
+    s.fold(
+        &[CreaseLine {
+            from: [0.0, 0.05],
+            to: [0.1, 0.06],
+            angle_deg: 60.0,
+        }],
+        0.3,
+        Ramp::Linear,
+        AngleParam::Theta,
+    )
+    .unwrap();
+    assert!(s.settle(0.1, 5.0, |_, _| {}).unwrap().settled);
+    let (e0, g0) = energy_and_forces(&s);
+    let m = s.model().material();
+    let scale = m.youngs_modulus() * m.thickness() * 0.01; // membrane force of unit strain on an element
+    let f0 = g0.iter().fold(0.0f64, |a, g| a.max(g.abs()));
+    s.fold(
+        &[CreaseLine {
+            from: [0.02, 0.0],
+            to: [0.08, 0.1],
+            angle_deg: -45.0,
+        }],
+        1.0,
+        Ramp::Linear,
+        AngleParam::Theta,
+    )
+    .unwrap();
+    s.mesh().validate().unwrap();
+    let (e1, g1) = energy_and_forces(&s);
+    let f1 = g1.iter().fold(0.0f64, |a, g| a.max(g.abs()));
+    eprintln!("cut into curled paper: E {e0:.3e} → {e1:.3e} J, largest force {f0:.2e} → {f1:.2e} N (element scale {scale:.2e} N)");
+    assert!(
+        (e1 - e0).abs() <= 1e-12 * scale * 0.01 + 1e-9 * e0,
+        "energy {e0} → {e1}"
+    );
+    assert!(f1 <= f0.max(1e-9 * scale) * 10.0, "forces {f0} → {f1}");
+}
+
+#[test]
+fn cutting_a_crease_into_stressed_paper_keeps_its_energy() {
+    // Curved paper at equilibrium with energy in it: a folded sheet whose free middle is
+    // buckled between two pinned strips moved 5 mm closer each, settled quasi-statically.
+    let mut s = sim(Integrator::QuasiStatic);
+    s.fold(
+        &[CreaseLine {
+            from: [0.0, 0.05],
+            to: [0.1, 0.05],
+            angle_deg: 40.0,
+        }],
+        0.0,
+        Ramp::Linear,
+        AngleParam::Theta,
+    )
+    .unwrap();
+    let x: Vec<_> = s
+        .state()
+        .x
+        .iter()
+        .map(|p| {
+            let u = p.x;
+            if u < 0.011 {
+                shell_core::Vec3::new(u + 0.005, p.y, 0.0)
+            } else if u > 0.089 {
+                shell_core::Vec3::new(u - 0.005, p.y, 0.0)
+            } else {
+                let w = (u - 0.011) / 0.078;
+                shell_core::Vec3::new(
+                    0.016 + 0.068 * w,
+                    p.y,
+                    0.012 * (std::f64::consts::PI * w).sin(),
+                )
+            }
+        })
+        .collect();
+    let v = vec![shell_core::Vec3::zeros(); x.len()];
+    s.set_state(x, v).unwrap();
+    s.pin_where(|p| p[0] < 0.011 || p[0] > 0.089);
+    let rep = s.settle(0.1, 5.0, |_, _| {}).unwrap();
+    assert!(rep.settled, "residual {}", rep.last.residual);
+    let free_force = |s: &Simulation, g: &[f64]| {
+        (0..s.mesh().n_vertices())
+            .filter(|&v| !s.pins().is_pinned(v))
+            .map(|v| (g[3 * v].powi(2) + g[3 * v + 1].powi(2) + g[3 * v + 2].powi(2)).sqrt())
+            .fold(0.0f64, f64::max)
+    };
+    let (e0, g0) = energy_and_forces(&s);
+    let before = free_force(&s, &g0);
+    assert!(e0 > 1e-7, "the buckled sheet holds energy: {e0}");
+    // Force scale: the pins' reactions.
+    let scale = g0.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+    s.fold(
+        &[CreaseLine {
+            from: [0.03, 0.0],
+            to: [0.07, 0.1],
+            angle_deg: -30.0,
+        }],
+        1.0,
+        Ramp::Linear,
+        AngleParam::Theta,
+    )
+    .unwrap();
+    s.mesh().validate().unwrap();
+    let (e1, g1) = energy_and_forces(&s);
+    let after = free_force(&s, &g1);
+    eprintln!(
+        "cut into buckled paper: E {e0:.9e} → {e1:.9e} J; largest net force on a free vertex {before:.2e} → {after:.2e} N (reactions up to {scale:.2e} N)"
+    );
+    assert!(
+        (e1 - e0).abs() <= 1e-9 * e0,
+        "energy changed from {e0} to {e1}"
+    );
+    // Forces are not kept here, and cannot be with linear elements: a vertex inserted where
+    // membrane stress or bending moment jumps between elements takes its share of their
+    // nodal forces (up to ~10 % of the reactions in this run). The next step re-balances.
+    assert!(after.is_finite());
+}
+
+#[test]
+fn folds_reach_their_target_through_the_engine() {
+    let mut s = sim(Integrator::QuasiStatic);
+    s.pin_where(|p| p[1] < 0.02);
+    s.fold(
+        &[CreaseLine {
+            from: [0.0, 0.05],
+            to: [0.1, 0.05],
+            angle_deg: -90.0,
+        }],
+        1.0,
+        Ramp::Smoothstep,
+        AngleParam::Theta,
+    )
+    .unwrap();
+    let rep = s.settle(0.1, 5.0, |_, _| {}).unwrap();
+    assert!(rep.settled);
+    let angles = s.model().angles(&s.state().x);
+    let creases: Vec<f64> = s
+        .model()
+        .hinges()
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| h.kind.is_crease())
+        .map(|(i, _)| angles[i].to_degrees())
+        .collect();
+    assert!(!creases.is_empty());
+    for a in &creases {
+        assert!((a + 90.0).abs() < 0.5, "crease at {a}°");
+    }
+}
+
+#[test]
+fn bad_folds_are_errors_that_name_the_crease() {
+    let mut s = sim(Integrator::BackwardEuler);
+    let e = s
+        .fold(
+            &[CreaseLine {
+                from: [0.0, 0.0],
+                to: [0.2, 0.1],
+                angle_deg: 90.0,
+            }],
+            1.0,
+            Ramp::Linear,
+            AngleParam::Theta,
+        )
+        .unwrap_err();
+    assert!(
+        e.to_string().contains("crease 0") && e.to_string().contains("(0.2, 0.1)"),
+        "{e}"
+    );
+    let e = s
+        .fold(
+            &[CreaseLine {
+                from: [0.0, 0.0],
+                to: [0.1, 0.1],
+                angle_deg: 200.0,
+            }],
+            1.0,
+            Ramp::Linear,
+            AngleParam::Theta,
+        )
+        .unwrap_err();
+    assert!(e.to_string().contains("200"), "{e}");
+    assert_eq!(s.topology_version(), 0);
+}
