@@ -71,6 +71,7 @@ struct HingeData {
     branch: f64,
     stiffness: f64,
     length: f64,
+    crease: bool,
 }
 
 /// A sheet being folded.
@@ -264,6 +265,43 @@ impl Simulation {
 
     /// Cuts one crease and carries everything across; returns the chain of edges.
     fn cut(&mut self, c: &CreaseLine, id: FoldId) -> Result<Vec<EdgeId>, MeshError> {
+        let opts = InsertOptions {
+            delaunay: false,
+            ..self.insert
+        };
+        let (from, to) = (c.from, c.to);
+        let crease = Crease::new(id, c.angle_deg);
+        self.surgery(|m| {
+            let ins = m.insert_segment(from, to, crease, &opts)?;
+            Ok((ins.chain, ins.transfer, ins.vertices))
+        })
+    }
+
+    /// Makes the material point `p` a vertex (reusing one within the snap tolerance) and
+    /// returns it, carrying the state across.
+    ///
+    /// # Errors
+    /// [`SimError::Surgery`] when `p` is off the sheet or not finite.
+    pub fn add_vertex(&mut self, p: [f64; 2]) -> Result<fold_mesh::VertexId, SimError> {
+        let snap = self.insert.snap_rel;
+        self.surgery(|m| {
+            let (v, tr) = match m.locate(p, snap)? {
+                fold_mesh::Location::Vertex(v) => (v, Transfer::default()),
+                fold_mesh::Location::Edge(e, t) => m.split_edge(e, t)?,
+                fold_mesh::Location::Face(f, w) => m.split_face(f, w)?,
+            };
+            Ok((v, tr, vec![v]))
+        })
+        .map_err(|source| SimError::Surgery { index: 0, source })
+    }
+
+    /// Runs a mesh operation (without flips), then carries state, pins, hinge data and ramps
+    /// across it and flips plain edges around the vertices it reports where that is
+    /// energy-neutral.
+    fn surgery<T>(
+        &mut self,
+        op: impl FnOnce(&mut Mesh) -> Result<(T, Transfer, Vec<fold_mesh::VertexId>), MeshError>,
+    ) -> Result<T, MeshError> {
         // Hinge data by edge before surgery.
         let angles = self.model.angles(&self.state.x);
         let mut by_edge: HashMap<EdgeId, HingeData> = HashMap::new();
@@ -277,21 +315,16 @@ impl Simulation {
                     branch: angles[i],
                     stiffness: p.stiffness(),
                     length: self.mesh.edge_length(h.edge),
+                    crease: h.kind.is_crease(),
                 },
             );
         }
-        // Cut without flips, carry the state to the new vertices, then flip where neutral.
-        let opts = InsertOptions {
-            delaunay: false,
-            ..self.insert
-        };
-        let mut ins =
-            self.mesh
-                .insert_segment(c.from, c.to, Crease::new(id, c.angle_deg), &opts)?;
-        self.transfer(&ins.transfer);
+        // Operate without flips, carry the state to the new vertices, then flip where neutral.
+        let (out, mut transfer, vertices) = op(&mut self.mesh)?;
+        self.transfer(&transfer);
         if self.insert.delaunay {
-            let mut seeds: Vec<EdgeId> = ins.transfer.new_edges.clone();
-            for &v in &ins.vertices {
+            let mut seeds: Vec<EdgeId> = transfer.new_edges.clone();
+            for &v in &vertices {
                 for h in self.mesh.outgoing(v) {
                     seeds.push(h.edge());
                     seeds.push(self.mesh.next(h).edge());
@@ -300,20 +333,19 @@ impl Simulation {
             let x = &self.state.x;
             let mut filter = |m: &Mesh, e: EdgeId| neutral_flip(m, x, e);
             let flipped = self.mesh.make_delaunay(seeds, &mut filter);
-            ins.transfer.flipped_edges.extend(flipped);
+            transfer.flipped_edges.extend(flipped);
         }
         // Rebuild the rest data for the new mesh and carry hinge data over.
         let model = ShellModel::new(&self.mesh, &self.material, &self.options)
             .map_err(|e| MeshError::Invalid(e.to_string()))?;
         self.model = model;
-        let split: HashMap<EdgeId, EdgeId> = ins
-            .transfer
+        let split: HashMap<EdgeId, EdgeId> = transfer
             .split_edges
             .iter()
             .map(|&(old, new)| (new, old))
             .collect();
         let flipped: std::collections::HashSet<EdgeId> =
-            ins.transfer.flipped_edges.iter().copied().collect();
+            transfer.flipped_edges.iter().copied().collect();
         let angles = self.model.angles(&self.state.x);
         for (i, &angle) in angles.iter().enumerate() {
             let e = self.model.hinges()[i].edge;
@@ -338,15 +370,27 @@ impl Simulation {
                     } else {
                         1.0
                     };
-                    self.model
-                        .set_hinge_stiffness(i, d.stiffness * share)
-                        .map_err(|e| MeshError::Invalid(e.to_string()))?;
+                    let mut rest = d.rest;
+                    if d.crease == self.model.is_crease(i) {
+                        self.model
+                            .set_hinge_stiffness(i, d.stiffness * share)
+                            .map_err(|e| MeshError::Invalid(e.to_string()))?;
+                    } else {
+                        // An edge that just became a crease takes the crease model's
+                        // stiffness k; its rest angle moves so that its energy stays
+                        // k_old (θ − θ̄)² (the forces cannot stay too, with another k).
+                        let k = self.model.hinge_params(i).stiffness();
+                        if k > 0.0 {
+                            let dev = d.branch - d.rest;
+                            rest = d.branch - dev * (d.stiffness * share / k).sqrt();
+                        }
+                    }
                     self.model
                         .set_angle_branch(i, d.branch)
                         .map_err(|e| MeshError::Invalid(e.to_string()))?;
                     let _ = self.model.set_angle_param(i, d.param);
                     self.model
-                        .set_rest_angle(i, d.rest)
+                        .set_rest_angle(i, rest)
                         .map_err(|e| MeshError::Invalid(e.to_string()))?;
                 }
                 None => {
@@ -363,16 +407,18 @@ impl Simulation {
         // Ramps of split edges continue on both pieces.
         let mut extra = Vec::new();
         for r in &self.ramps {
-            for &(old, new) in &ins.transfer.split_edges {
+            for &(old, new) in &transfer.split_edges {
                 if r.edge == old {
                     extra.push(EdgeRamp { edge: new, ..*r });
                 }
             }
         }
         self.ramps.extend(extra);
+        self.rebuild_schedule()
+            .map_err(|e| MeshError::Invalid(e.to_string()))?;
         self.workspace.invalidate();
         self.topology += 1;
-        Ok(ins.chain)
+        Ok(out)
     }
 
     /// Carries positions, velocities, accelerations and pins to new vertices.

@@ -1,0 +1,14 @@
+//! Fold scripts: the serde types of the TOML/JSON format (`docs/script-format.md`), their
+//! validation (errors name the file, the step and, for TOML, the line), and applying a
+//! script to a [`crate::Simulation`] — a loop over its calls that the CLI and Python share.
+
+mod apply;
+mod parse;
+mod types;
+
+pub use apply::{apply, build, ScriptEvent};
+pub use parse::{parse_script, ScriptError};
+pub use types::{
+    CreaseSpec, FoldStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RampName, Script, SegmentSpec, SettleStep,
+    SolverSpec, Step, RegionSpec,
+};

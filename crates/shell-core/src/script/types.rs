@@ -1,0 +1,243 @@
+//! The script format, as serde types. Unknown keys are errors.
+
+use serde::{Deserialize, Serialize};
+
+/// A whole fold script.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct Script {
+    /// The sheet.
+    pub paper: PaperSpec,
+    /// How to simulate it.
+    #[serde(default)]
+    pub solver: SolverSpec,
+    /// What to do, in order.
+    #[serde(default, rename = "step")]
+    pub steps: Vec<Step>,
+}
+
+/// The sheet: size, material, mesh, gravity.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperSpec {
+    /// Width in metres (x); the flat sheet's origin is its lower-left corner.
+    pub width: f64,
+    /// Height in metres (y).
+    pub height: f64,
+    /// A preset name or explicit constants. Default "kami".
+    #[serde(default)]
+    pub material: MaterialSpec,
+    /// Triangulation. Default: edge length = the shorter side / 30.
+    #[serde(default)]
+    pub mesh: MeshSpec,
+    /// Gravity along −z (9.81 m/s²). Default off.
+    #[serde(default)]
+    pub gravity: bool,
+}
+
+/// A material: a preset name or its constants.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum MaterialSpec {
+    /// "kami", "printer-paper", "cardstock" or "cloth-like".
+    Preset(String),
+    /// Explicit constants in SI units.
+    Custom {
+        /// Young's modulus (Pa).
+        youngs_modulus: f64,
+        /// Poisson ratio.
+        poisson: f64,
+        /// Thickness (m).
+        thickness: f64,
+        /// Density (kg/m³).
+        density: f64,
+    },
+}
+
+impl Default for MaterialSpec {
+    fn default() -> Self {
+        MaterialSpec::Preset("kami".into())
+    }
+}
+
+/// The triangulation: `"minimal"` or `{ edge_length = … }`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize, Default)]
+#[serde(untagged)]
+pub enum MeshSpec {
+    /// The default: edge length = the shorter side / 30.
+    #[default]
+    #[serde(skip)]
+    Default,
+    /// `"minimal"`: two triangles.
+    Named(String),
+    /// Near-equilateral triangles of this edge length (m).
+    EdgeLength {
+        /// Edge length in metres.
+        edge_length: f64,
+    },
+}
+
+/// Solver choice.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverSpec {
+    /// Integrator name (see `Integrator::from_name`). Default "backward-euler".
+    #[serde(default = "default_integrator")]
+    pub integrator: String,
+    /// Time step (s). Default 1/60.
+    #[serde(default = "default_dt")]
+    pub dt: f64,
+    /// Rayleigh mass damping α (1/s). Default 0.
+    #[serde(default)]
+    pub mass_damping: f64,
+    /// Rayleigh stiffness damping β (s). Default 0.
+    #[serde(default)]
+    pub stiffness_damping: f64,
+}
+
+fn default_integrator() -> String {
+    "backward-euler".into()
+}
+
+fn default_dt() -> f64 {
+    1.0 / 60.0
+}
+
+impl Default for SolverSpec {
+    fn default() -> Self {
+        SolverSpec {
+            integrator: default_integrator(),
+            dt: default_dt(),
+            mass_damping: 0.0,
+            stiffness_damping: 0.0,
+        }
+    }
+}
+
+/// A point of the flat sheet: `[x, y]` in metres or a name (`"bottom-left"`, `"top-mid"`,
+/// `"center"`, …; see `docs/script-format.md`).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum Point {
+    /// Coordinates in metres.
+    At([f64; 2]),
+    /// A named point.
+    Named(String),
+}
+
+/// One step of a script.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(tag = "op", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Step {
+    /// Cut creases and fold them over a duration.
+    Fold(FoldStep),
+    /// Hold vertices where they are.
+    Pin(PinSpec),
+    /// Release pinned vertices.
+    Unpin(PinSpec),
+    /// Run until equilibrium, or for a fixed duration.
+    Settle(SettleStep),
+}
+
+/// `op = "fold"`: one crease (`from`, `to`, `angle`) or several (`creases`) folding together.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FoldStep {
+    /// Start of a single crease.
+    pub from: Option<Point>,
+    /// End of a single crease.
+    pub to: Option<Point>,
+    /// Angle of a single crease (degrees, + valley, − mountain).
+    pub angle: Option<f64>,
+    /// Several creases folding together.
+    pub creases: Option<Vec<CreaseSpec>>,
+    /// Seconds over which the rest angles ramp (the simulation runs meanwhile). Default 1.
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// "linear" (default) or "smoothstep".
+    #[serde(default)]
+    pub ramp: RampName,
+    /// Use 2 tan(θ/2) for these creases (stiffer near 180°). Default false.
+    #[serde(default)]
+    pub tan: bool,
+}
+
+fn default_duration() -> f64 {
+    1.0
+}
+
+/// One crease of a multi-crease fold.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct CreaseSpec {
+    /// Start.
+    pub from: Point,
+    /// End.
+    pub to: Point,
+    /// Degrees, + valley, − mountain.
+    pub angle: f64,
+}
+
+/// Ramp shape name.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum RampName {
+    /// Linear in time.
+    #[default]
+    Linear,
+    /// Zero rate at both ends.
+    Smoothstep,
+}
+
+/// What to pin or unpin: points, every vertex on a segment, or every vertex in a rectangle.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct PinSpec {
+    /// Points (each becomes a vertex if it is not one).
+    pub at: Option<Vec<Point>>,
+    /// Every vertex within the snap tolerance of this segment.
+    pub segment: Option<SegmentSpec>,
+    /// Every vertex inside this axis-aligned rectangle (boundary included).
+    pub region: Option<RegionSpec>,
+}
+
+/// A segment of the flat sheet.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentSpec {
+    /// Start.
+    pub from: Point,
+    /// End.
+    pub to: Point,
+}
+
+/// An axis-aligned rectangle of the flat sheet.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSpec {
+    /// Lower-left corner.
+    pub min: [f64; 2],
+    /// Upper-right corner.
+    pub max: [f64; 2],
+}
+
+/// `op = "settle"`: until equilibrium (at most `duration`), or exactly `duration` with
+/// `until_rest = false`.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SettleStep {
+    /// Longest (or exact) simulated time, seconds. Default 5.
+    #[serde(default = "default_settle")]
+    pub duration: f64,
+    /// Stop at equilibrium. Default true.
+    #[serde(default = "default_true")]
+    pub until_rest: bool,
+}
+
+fn default_settle() -> f64 {
+    5.0
+}
+
+fn default_true() -> bool {
+    true
+}
