@@ -91,3 +91,27 @@ fn sheet_writes_a_fold_file_that_inspect_reads_back() {
     assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT);
     assert!(err.contains("-1"), "{err}");
 }
+
+#[test]
+fn check_cuts_the_creases_of_an_asset_script() {
+    let script =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/valley-fold-in-half.toml");
+    let (code, out, err) = run(&["check", script.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("1 creases in 1 fold steps"), "{out}");
+    assert!(out.contains("valid: yes"), "{out}");
+}
+
+#[test]
+fn check_reports_script_errors_with_file_line_and_step() {
+    let dir = std::env::temp_dir().join(format!("shellfold-check-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "[paper]\nwidth = 0.15\nheight = 0.15\n\n[[step]]\nop = \"fold\"\nfrom = [0, 0]\nto = [0.3, 0.15]\nangle = 90\n").unwrap();
+    let (code, _, err) = run(&["check", bad.to_str().unwrap()]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT);
+    assert!(
+        err.contains("bad.toml:5: step 1:") && err.contains("(0.3, 0.15)"),
+        "{err}"
+    );
+}

@@ -1,8 +1,9 @@
 //! The `shellfold` command line as a library: [`run`] parses arguments and executes a
 //! command, so tests (and the Python package) call exactly what the binary does.
 //!
-//! Commands so far: `inspect` (read a FOLD crease pattern and report it) and `sheet` (write
-//! a triangulated sheet as FOLD). Fold scripts, recordings and images come with the engine.
+//! Commands so far: `check` (parse a fold script and cut its creases), `inspect` (read a FOLD
+//! crease pattern and report it) and `sheet` (write a triangulated sheet as FOLD). Running
+//! scripts with recordings and images comes next.
 
 mod commands;
 
@@ -28,6 +29,8 @@ pub struct Cli {
 /// A `shellfold` command.
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Parse a fold script and cut its creases without simulating; report any problem.
+    Check(commands::check::Args),
     /// Read a FOLD crease pattern and report its mesh and creases.
     Inspect(commands::inspect::Args),
     /// Write a triangulated rectangular sheet as a FOLD file.
@@ -69,6 +72,7 @@ where
         }
     };
     let res = match &cli.command {
+        Command::Check(a) => commands::check::run(a, out),
         Command::Inspect(a) => commands::inspect::run(a, out),
         Command::Sheet(a) => commands::sheet::run(a, out),
     };

@@ -32,6 +32,7 @@ pub mod linsolve;
 mod material;
 mod model;
 mod schedule;
+pub mod script;
 mod simulation;
 mod sink;
 mod state;

@@ -1,4 +1,5 @@
 //! One module per command.
 
+pub mod check;
 pub mod inspect;
 pub mod sheet;

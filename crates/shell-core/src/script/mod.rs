@@ -6,9 +6,9 @@ mod apply;
 mod parse;
 mod types;
 
-pub use apply::{apply, build, ScriptEvent};
+pub use apply::{apply, build, fold_lines, ScriptEvent};
 pub use parse::{parse_script, ScriptError};
 pub use types::{
-    CreaseSpec, FoldStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RampName, Script, SegmentSpec, SettleStep,
-    SolverSpec, Step, RegionSpec,
+    CreaseSpec, FoldStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RampName, RegionSpec,
+    Script, SegmentSpec, SettleStep, SolverSpec, Step,
 };

@@ -52,16 +52,19 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 /// # Errors
 /// [`ScriptError`] naming the file, line/column and step.
 pub fn parse_script(text: &str, file: &str) -> Result<Script, ScriptError> {
-    let err = |line: Option<usize>, column: Option<usize>, step: Option<usize>, message: String| ScriptError {
-        file: file.to_string(),
-        line,
-        column,
-        step,
-        message,
+    let err = |line: Option<usize>, column: Option<usize>, step: Option<usize>, message: String| {
+        ScriptError {
+            file: file.to_string(),
+            line,
+            column,
+            step,
+            message,
+        }
     };
     let json = file.to_ascii_lowercase().ends_with(".json");
     let script: Script = if json {
-        serde_json::from_str(text).map_err(|e| err(Some(e.line()), Some(e.column()), None, e.to_string()))?
+        serde_json::from_str(text)
+            .map_err(|e| err(Some(e.line()), Some(e.column()), None, e.to_string()))?
     } else {
         toml::from_str(text).map_err(|e| {
             let (l, c) = e.span().map_or((None, None), |s| {
@@ -85,11 +88,18 @@ pub fn parse_script(text: &str, file: &str) -> Result<Script, ScriptError> {
     let paper_err = |m: String| err(header_line("[paper]", 0), None, None, format!("paper: {m}"));
     let p = &script.paper;
     if !(p.width.is_finite() && p.height.is_finite() && p.width > 0.0 && p.height > 0.0) {
-        return Err(paper_err(format!("width {} and height {} must be positive metres", p.width, p.height)));
+        return Err(paper_err(format!(
+            "width {} and height {} must be positive metres",
+            p.width, p.height
+        )));
     }
     material(&p.material).map_err(paper_err)?;
     match &p.mesh {
-        MeshSpec::Named(n) if n != "minimal" => return Err(paper_err(format!("mesh \"{n}\" is not \"minimal\" or {{ edge_length = … }}"))),
+        MeshSpec::Named(n) if n != "minimal" => {
+            return Err(paper_err(format!(
+                "mesh \"{n}\" is not \"minimal\" or {{ edge_length = … }}"
+            )))
+        }
         MeshSpec::EdgeLength { edge_length: h } => {
             if !(h.is_finite() && *h > 0.0) {
                 return Err(paper_err(format!("mesh edge_length {h} must be positive")));
@@ -102,12 +112,33 @@ pub fn parse_script(text: &str, file: &str) -> Result<Script, ScriptError> {
         _ => {}
     }
     let s = &script.solver;
-    Integrator::from_name(&s.integrator).map_err(|m| err(header_line("[solver]", 0), None, None, format!("solver: {m}")))?;
+    Integrator::from_name(&s.integrator).map_err(|m| {
+        err(
+            header_line("[solver]", 0),
+            None,
+            None,
+            format!("solver: {m}"),
+        )
+    })?;
     if !(s.dt.is_finite() && s.dt > 0.0) {
-        return Err(err(header_line("[solver]", 0), None, None, format!("solver: dt {} must be positive seconds", s.dt)));
+        return Err(err(
+            header_line("[solver]", 0),
+            None,
+            None,
+            format!("solver: dt {} must be positive seconds", s.dt),
+        ));
     }
-    if !(s.mass_damping >= 0.0 && s.stiffness_damping >= 0.0 && s.mass_damping.is_finite() && s.stiffness_damping.is_finite()) {
-        return Err(err(header_line("[solver]", 0), None, None, "solver: damping must be finite and ≥ 0".into()));
+    if !(s.mass_damping >= 0.0
+        && s.stiffness_damping >= 0.0
+        && s.mass_damping.is_finite()
+        && s.stiffness_damping.is_finite())
+    {
+        return Err(err(
+            header_line("[solver]", 0),
+            None,
+            None,
+            "solver: damping must be finite and ≥ 0".into(),
+        ));
     }
     for (k, st) in script.steps.iter().enumerate() {
         let step_err = |m: String| err(header_line("[[step]]", k), None, Some(k + 1), m);
@@ -125,7 +156,8 @@ pub(crate) fn material(m: &MaterialSpec) -> Result<Material, String> {
             poisson,
             thickness,
             density,
-        } => Material::new(*youngs_modulus, *poisson, *thickness, *density).map_err(|e| e.to_string()),
+        } => Material::new(*youngs_modulus, *poisson, *thickness, *density)
+            .map_err(|e| e.to_string()),
     }
 }
 
@@ -151,8 +183,16 @@ pub(crate) fn resolve(p: &Point, w: f64, h: f64) -> Result<[f64; 2], String> {
         },
     };
     let tol = 1e-9 * w.max(h);
-    if !(xy[0].is_finite() && xy[1].is_finite()) || xy[0] < -tol || xy[1] < -tol || xy[0] > w + tol || xy[1] > h + tol {
-        return Err(format!("point ({}, {}) is outside the {w} × {h} m paper", xy[0], xy[1]));
+    if !(xy[0].is_finite() && xy[1].is_finite())
+        || xy[0] < -tol
+        || xy[1] < -tol
+        || xy[0] > w + tol
+        || xy[1] > h + tol
+    {
+        return Err(format!(
+            "point ({}, {}) is outside the {w} × {h} m paper",
+            xy[0], xy[1]
+        ));
     }
     Ok([xy[0].clamp(0.0, w), xy[1].clamp(0.0, h)])
 }
@@ -163,7 +203,10 @@ fn check_step(st: &Step, w: f64, h: f64) -> Result<(), String> {
             for (a, b, angle) in fold_creases(f)? {
                 let (a, b) = (resolve(&a, w, h)?, resolve(&b, w, h)?);
                 if ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt() <= 1e-9 * w.max(h) {
-                    return Err(format!("fold from ({}, {}) to ({}, {}) has zero length", a[0], a[1], b[0], b[1]));
+                    return Err(format!(
+                        "fold from ({}, {}) to ({}, {}) has zero length",
+                        a[0], a[1], b[0], b[1]
+                    ));
                 }
                 if !(angle.is_finite() && angle.abs() <= 180.0) {
                     return Err(format!("fold angle {angle}° is outside [−180, 180]"));
@@ -190,7 +233,10 @@ fn check_step(st: &Step, w: f64, h: f64) -> Result<(), String> {
 pub(crate) fn fold_creases(f: &FoldStep) -> Result<Vec<(Point, Point, f64)>, String> {
     match (&f.from, &f.to, f.angle, &f.creases) {
         (Some(a), Some(b), Some(angle), None) => Ok(vec![(a.clone(), b.clone(), angle)]),
-        (None, None, None, Some(cs)) if !cs.is_empty() => Ok(cs.iter().map(|c| (c.from.clone(), c.to.clone(), c.angle)).collect()),
+        (None, None, None, Some(cs)) if !cs.is_empty() => Ok(cs
+            .iter()
+            .map(|c| (c.from.clone(), c.to.clone(), c.angle))
+            .collect()),
         (None, None, None, Some(_)) => Err("fold has an empty creases list".into()),
         (_, _, _, Some(_)) => Err("fold has both from/to/angle and creases; use one".into()),
         _ => Err("fold needs from, to and angle (or creases = [{ from, to, angle }, …])".into()),
@@ -198,7 +244,10 @@ pub(crate) fn fold_creases(f: &FoldStep) -> Result<Vec<(Point, Point, f64)>, Str
 }
 
 fn check_pin(p: &PinSpec, w: f64, h: f64) -> Result<(), String> {
-    let given = [p.at.is_some(), p.segment.is_some(), p.region.is_some()].iter().filter(|&&b| b).count();
+    let given = [p.at.is_some(), p.segment.is_some(), p.region.is_some()]
+        .iter()
+        .filter(|&&b| b)
+        .count();
     if given != 1 {
         return Err("pin/unpin takes exactly one of at, segment, region".into());
     }
@@ -212,8 +261,13 @@ fn check_pin(p: &PinSpec, w: f64, h: f64) -> Result<(), String> {
         resolve(&s.to, w, h)?;
     }
     if let Some(r) = &p.region {
-        if !(r.min[0] <= r.max[0] && r.min[1] <= r.max[1]) || !r.min.iter().chain(&r.max).all(|v| v.is_finite()) {
-            return Err(format!("region min {:?} must be below and left of max {:?}", r.min, r.max));
+        let ordered = r.min[0] <= r.max[0] && r.min[1] <= r.max[1];
+        let finite = r.min.iter().chain(&r.max).all(|v| v.is_finite());
+        if !(ordered && finite) {
+            return Err(format!(
+                "region min {:?} must be below and left of max {:?}",
+                r.min, r.max
+            ));
         }
     }
     Ok(())

@@ -1,0 +1,61 @@
+//! `shellfold check SCRIPT`: parse a fold script and cut its creases without simulating;
+//! report the creases, the mesh and any problem.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use shell_core::energy::AngleParam;
+use shell_core::script::{build, parse_script, Step};
+use shell_core::Ramp;
+
+use crate::CliError;
+
+/// Arguments of `check`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A fold script (.toml, or .json).
+    pub script: PathBuf,
+}
+
+/// Runs `check`.
+///
+/// # Errors
+/// [`CliError`] (bad input) naming the file, line and step of the first problem.
+pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
+    let name = args.script.display().to_string();
+    let text = std::fs::read_to_string(&args.script)
+        .map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
+    let script = parse_script(&text, &name).map_err(|e| CliError::bad_input(e.to_string()))?;
+    let mut sim = build(&script).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
+    let (w, h) = (script.paper.width, script.paper.height);
+    let mut folds = 0;
+    for (k, st) in script.steps.iter().enumerate() {
+        if let Step::Fold(f) = st {
+            let creases = shell_core::script::fold_lines(f, w, h)
+                .map_err(|m| CliError::bad_input(format!("{name}: step {}: {m}", k + 1)))?;
+            let param = if f.tan {
+                AngleParam::Tan
+            } else {
+                AngleParam::Theta
+            };
+            sim.fold(&creases, f.duration, Ramp::Linear, param)
+                .map_err(|e| CliError::bad_input(format!("{name}: step {}: {e}", k + 1)))?;
+            folds += creases.len();
+        }
+    }
+    let m = sim.mesh();
+    let crease_edges = m.edges().filter(|&e| m.edge_kind(e).is_crease()).count();
+    writeln!(
+        out,
+        "{name}: ok\n  paper {w} × {h} m, {} steps, {folds} creases in {} fold steps\n  mesh after surgery: {} vertices, {} triangles, {crease_edges} crease edges; valid: {}",
+        script.steps.len(),
+        script.steps.iter().filter(|s| matches!(s, Step::Fold(_))).count(),
+        m.n_vertices(),
+        m.n_faces(),
+        match m.validate() {
+            Ok(()) => "yes".to_string(),
+            Err(e) => format!("no ({e})"),
+        }
+    )
+    .map_err(|e| CliError::bad_input(format!("cannot write the report: {e}")))
+}

@@ -1,0 +1,187 @@
+//! Building a simulation from a script and running its steps: a loop over
+//! [`crate::Simulation`] calls, shared by the CLI and the Python package.
+
+use fold_mesh::{Mesh, Resolution};
+
+use super::parse::{fold_creases, material, resolve};
+use super::types::{FoldStep, MeshSpec, PinSpec, RampName, Script, Step};
+use crate::energy::AngleParam;
+use crate::schedule::Ramp;
+use crate::{
+    CreaseLine, Integrator, ModelOptions, SimError, Simulation, SolverParams, StepDiagnostics, Vec3,
+};
+
+/// What [`apply`] reports as it goes.
+#[derive(Debug)]
+pub enum ScriptEvent<'a> {
+    /// A step of the script begins (0-based index).
+    Begin(usize),
+    /// The creases of a fold were cut (the topology changed).
+    Surgery,
+    /// One time step was taken.
+    Stepped(&'a StepDiagnostics),
+}
+
+/// The flat sheet, model and solver a script describes (the script must have passed
+/// [`super::parse_script`]).
+///
+/// # Errors
+/// [`SimError`] when the mesh or model cannot be built.
+pub fn build(script: &Script) -> Result<Simulation, SimError> {
+    let p = &script.paper;
+    let res = match &p.mesh {
+        MeshSpec::Default => Resolution::EdgeLength(p.width.min(p.height) / 30.0),
+        MeshSpec::Named(_) => Resolution::Minimal,
+        MeshSpec::EdgeLength { edge_length } => Resolution::EdgeLength(*edge_length),
+    };
+    let mesh =
+        Mesh::rectangle(p.width, p.height, res).map_err(|e| SimError::Invalid(e.to_string()))?;
+    let mat = material(&p.material).map_err(SimError::Invalid)?;
+    let opts = ModelOptions {
+        gravity: p.gravity.then(|| Vec3::new(0.0, 0.0, -9.81)),
+        ..ModelOptions::default()
+    };
+    let mut params = SolverParams::new(
+        Integrator::from_name(&script.solver.integrator).map_err(SimError::Invalid)?,
+    );
+    params.damping.mass = script.solver.mass_damping;
+    params.damping.stiffness = script.solver.stiffness_damping;
+    Simulation::new(mesh, mat, opts, params)
+}
+
+/// Runs every step of `script` on `sim` at the script's dt, calling `on_event` with the
+/// simulation after each event. A fold steps through its duration; a settle steps until
+/// equilibrium or its duration.
+///
+/// # Errors
+/// `(step index, error)` for the first step that fails; the simulation keeps the last good
+/// state (so output written so far stays valid).
+pub fn apply(
+    script: &Script,
+    sim: &mut Simulation,
+    mut on_event: impl FnMut(&Simulation, ScriptEvent),
+) -> Result<(), (usize, SimError)> {
+    let (w, h) = (script.paper.width, script.paper.height);
+    let dt = script.solver.dt;
+    for (k, st) in script.steps.iter().enumerate() {
+        on_event(sim, ScriptEvent::Begin(k));
+        let fail = |e: SimError| (k, e);
+        match st {
+            Step::Fold(f) => {
+                let creases = fold_lines(f, w, h).map_err(|m| fail(SimError::Invalid(m)))?;
+                let ramp = match f.ramp {
+                    RampName::Linear => Ramp::Linear,
+                    RampName::Smoothstep => Ramp::Smoothstep,
+                };
+                let param = if f.tan {
+                    AngleParam::Tan
+                } else {
+                    AngleParam::Theta
+                };
+                sim.fold(&creases, f.duration, ramp, param).map_err(fail)?;
+                on_event(sim, ScriptEvent::Surgery);
+                run_for(sim, dt, f.duration, &mut on_event).map_err(fail)?;
+            }
+            Step::Pin(p) => pin(sim, p, w, h, true).map_err(fail)?,
+            Step::Unpin(p) => pin(sim, p, w, h, false).map_err(fail)?,
+            Step::Settle(s) => {
+                if s.until_rest {
+                    let mut events = Vec::new();
+                    sim.settle(dt, s.duration, |_, d| events.push(d.clone()))
+                        .map_err(fail)?;
+                    // Replayed after the fact: `settle` holds the simulation while it runs.
+                    for d in &events {
+                        on_event(sim, ScriptEvent::Stepped(d));
+                    }
+                } else {
+                    run_for(sim, dt, s.duration, &mut on_event).map_err(fail)?;
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The crease lines of a fold step on a `w × h` sheet, named points resolved.
+///
+/// # Errors
+/// A message for a malformed step (see [`super::parse_script`], which checks this first).
+pub fn fold_lines(f: &FoldStep, w: f64, h: f64) -> Result<Vec<CreaseLine>, String> {
+    fold_creases(f)?
+        .into_iter()
+        .map(|(a, b, angle)| {
+            Ok(CreaseLine {
+                from: resolve(&a, w, h)?,
+                to: resolve(&b, w, h)?,
+                angle_deg: angle,
+            })
+        })
+        .collect()
+}
+
+fn run_for(
+    sim: &mut Simulation,
+    dt: f64,
+    duration: f64,
+    on_event: &mut impl FnMut(&Simulation, ScriptEvent),
+) -> Result<(), SimError> {
+    let mut left = duration;
+    while left > 1e-12 * dt.max(duration) {
+        let h = dt.min(left);
+        let d = sim.step(h)?;
+        on_event(sim, ScriptEvent::Stepped(&d));
+        left -= h;
+    }
+    Ok(())
+}
+
+fn pin(sim: &mut Simulation, p: &PinSpec, w: f64, h: f64, on: bool) -> Result<(), SimError> {
+    let tol = 1e-9 * w.max(h);
+    if let Some(at) = &p.at {
+        for q in at {
+            let xy = resolve(q, w, h).map_err(SimError::Invalid)?;
+            let v = sim.add_vertex(xy)?;
+            let uv = sim.mesh().uv(v);
+            let sel = move |u: [f64; 2]| (u[0] - uv[0]).abs() <= tol && (u[1] - uv[1]).abs() <= tol;
+            if on {
+                sim.pin_where(sel);
+            } else {
+                sim.unpin_where(sel);
+            }
+        }
+    }
+    if let Some(s) = &p.segment {
+        let a = resolve(&s.from, w, h).map_err(SimError::Invalid)?;
+        let b = resolve(&s.to, w, h).map_err(SimError::Invalid)?;
+        // Within a small fraction of the local mesh size of the segment.
+        let band = 1e-6 * w.max(h);
+        let sel = move |u: [f64; 2]| {
+            let d = [b[0] - a[0], b[1] - a[1]];
+            let l2 = d[0] * d[0] + d[1] * d[1];
+            let t = if l2 > 0.0 {
+                (((u[0] - a[0]) * d[0] + (u[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let c = [a[0] + t * d[0], a[1] + t * d[1]];
+            ((u[0] - c[0]).powi(2) + (u[1] - c[1]).powi(2)).sqrt() <= band
+        };
+        if on {
+            sim.pin_where(sel);
+        } else {
+            sim.unpin_where(sel);
+        }
+    }
+    if let Some(r) = &p.region {
+        let (lo, hi) = (r.min, r.max);
+        let sel = move |u: [f64; 2]| {
+            u[0] >= lo[0] - tol && u[0] <= hi[0] + tol && u[1] >= lo[1] - tol && u[1] <= hi[1] + tol
+        };
+        if on {
+            sim.pin_where(sel);
+        } else {
+            sim.unpin_where(sel);
+        }
+    }
+    Ok(())
+}

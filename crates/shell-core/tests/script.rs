@@ -1,0 +1,132 @@
+//! Fold scripts: parsing with errors that name the place, and running one end to end.
+
+use shell_core::script::{apply, build, parse_script, ScriptEvent};
+
+const HALF: &str = r#"
+[paper]
+width = 0.1
+height = 0.1
+material = "kami"
+mesh = { edge_length = 0.01 }
+
+[solver]
+integrator = "quasi-static"
+dt = 0.1
+
+[[step]]
+op = "pin"
+region = { min = [0.0, 0.0], max = [0.1, 0.03] }
+
+[[step]]
+op = "fold"
+from = "left-mid"
+to = "right-mid"
+angle = 150
+duration = 1.0
+
+[[step]]
+op = "settle"
+duration = 3.0
+"#;
+
+#[test]
+fn a_script_folds_a_sheet_in_half() {
+    let script = parse_script(HALF, "half.toml").unwrap();
+    let mut sim = build(&script).unwrap();
+    let mut steps = 0;
+    let mut surgeries = 0;
+    apply(&script, &mut sim, |_, e| match e {
+        ScriptEvent::Stepped(_) => steps += 1,
+        ScriptEvent::Surgery => surgeries += 1,
+        ScriptEvent::Begin(_) => {}
+    })
+    .unwrap();
+    assert_eq!(surgeries, 1);
+    assert!(steps >= 10, "{steps} steps");
+    let angles = sim.model().angles(&sim.state().x);
+    let creases: Vec<f64> = sim
+        .model()
+        .hinges()
+        .iter()
+        .enumerate()
+        .filter(|(_, h)| h.kind.is_crease())
+        .map(|(i, _)| angles[i].to_degrees())
+        .collect();
+    assert!(!creases.is_empty());
+    for a in creases {
+        assert!((a - 150.0).abs() < 1.0, "crease at {a}°");
+    }
+    // Pinned region held.
+    for v in sim.mesh().vertices() {
+        let p = sim.mesh().uv(v);
+        if p[1] <= 0.03 {
+            assert_eq!(
+                sim.state().x[v.idx()],
+                shell_core::Vec3::new(p[0], p[1], 0.0)
+            );
+        }
+    }
+}
+
+#[test]
+fn the_same_script_in_json_parses_alike() {
+    let toml_script = parse_script(HALF, "half.toml").unwrap();
+    let json = serde_json::to_string(&toml_script).unwrap();
+    let back = parse_script(&json, "half.json").unwrap();
+    assert_eq!(toml_script, back);
+}
+
+fn err(text: &str) -> String {
+    parse_script(text, "s.toml").unwrap_err().to_string()
+}
+
+#[test]
+fn script_errors_name_file_line_and_step() {
+    let base = "[paper]\nwidth = 0.15\nheight = 0.15\n";
+    // Syntax: line and column.
+    let e = err("[paper]\nwidth = = 3\n");
+    assert!(e.starts_with("s.toml:2:"), "{e}");
+    // Unknown key.
+    let e = err(&format!("{base}colour = \"red\"\n"));
+    assert!(e.contains("colour") && e.starts_with("s.toml:"), "{e}");
+    // Unknown op.
+    let e = err(&format!("{base}\n[[step]]\nop = \"crumple\"\n"));
+    assert!(e.contains("crumple"), "{e}");
+    // Unknown preset names the known ones.
+    let e = err("[paper]\nwidth = 0.15\nheight = 0.15\nmaterial = \"papyrus\"\n");
+    assert!(
+        e.contains("papyrus") && e.contains("kami") && e.starts_with("s.toml:1"),
+        "{e}"
+    );
+    // A point off the paper: step number and line of its [[step]].
+    let e = err(&format!("{base}\n[[step]]\nop = \"pin\"\nat = [[0.0, 0.0]]\n\n[[step]]\nop = \"fold\"\nfrom = [0.0, 0.0]\nto = [0.2, 0.1]\nangle = 90\n"));
+    assert!(
+        e.starts_with("s.toml:9: step 2:") && e.contains("(0.2, 0.1)") && e.contains("outside"),
+        "{e}"
+    );
+    // Zero length, angle out of range, tan at 180, unknown named point.
+    let fold = |body: &str| err(&format!("{base}\n[[step]]\nop = \"fold\"\n{body}\n"));
+    assert!(fold("from = [0.05, 0.05]\nto = [0.05, 0.05]\nangle = 90").contains("zero length"));
+    assert!(fold("from = \"bottom-left\"\nto = \"top-right\"\nangle = 200").contains("200"));
+    assert!(
+        fold("from = \"bottom-left\"\nto = \"top-right\"\nangle = 180\ntan = true").contains("tan")
+    );
+    assert!(
+        fold("from = \"bottom-left\"\nto = \"upper-right\"\nangle = 90").contains("upper-right")
+    );
+    assert!(fold("from = \"bottom-left\"\nangle = 90").contains("needs from, to and angle"));
+    // Solver.
+    let e = err(&format!("{base}\n[solver]\nintegrator = \"leapfrog\"\n"));
+    assert!(
+        e.contains("leapfrog") && e.contains("backward-euler"),
+        "{e}"
+    );
+    // JSON errors carry line and column too.
+    let e = parse_script(
+        "{\n  \"paper\": { \"width\": 0.1, \"height\": }\n}",
+        "s.json",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.starts_with("s.json:2:"), "{e}");
+}
