@@ -115,3 +115,61 @@ fn check_reports_script_errors_with_file_line_and_step() {
         "{err}"
     );
 }
+
+#[test]
+fn run_folds_an_asset_and_writes_obj_and_fold() {
+    let script =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/valley-fold-in-half.toml");
+    let dir = std::env::temp_dir().join(format!("shellfold-run-{}", std::process::id()));
+    let (code, out, err) = run(&[
+        "run",
+        script.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("wrote"), "{out}");
+    let obj = std::fs::read_to_string(dir.join("valley-fold-in-half.obj")).unwrap();
+    assert!(obj.lines().filter(|l| l.starts_with("f ")).count() > 100);
+    assert!(!obj.contains("NaN"));
+    // The folded frame: every crease within 2° of its target (FOLD edge i is mesh edge i).
+    let fold =
+        fold_mesh::fold_format::read_fold_file(dir.join("valley-fold-in-half.fold")).unwrap();
+    fold.mesh.validate().unwrap();
+    let text = std::fs::read_to_string(dir.join("valley-fold-in-half.fold")).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let measured = doc["file_frames"][0]["edges_foldAngle"].as_array().unwrap();
+    let target = doc["edges_foldAngle"].as_array().unwrap();
+    let kind = doc["edges_assignment"].as_array().unwrap();
+    let mut n = 0;
+    for i in 0..kind.len() {
+        if kind[i] == "V" {
+            let (a, t) = (measured[i].as_f64().unwrap(), target[i].as_f64().unwrap());
+            assert!((a - t).abs() < 2.0, "edge {i}: {a}° vs {t}°");
+            n += 1;
+        }
+    }
+    assert!(n >= 10);
+}
+
+#[test]
+fn a_diverging_run_exits_1_and_keeps_the_last_good_state() {
+    let dir = std::env::temp_dir().join(format!("shellfold-diverge-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let script = dir.join("explicit.toml");
+    std::fs::write(
+        &script,
+        "[paper]\nwidth = 0.1\nheight = 0.1\nmesh = { edge_length = 0.01 }\n\n[solver]\nintegrator = \"explicit-euler\"\ndt = 0.0166667\n\n[[step]]\nop = \"fold\"\nfrom = \"left-mid\"\nto = \"right-mid\"\nangle = 90\nduration = 0.5\n",
+    )
+    .unwrap();
+    let (code, _, err) = run(&[
+        "run",
+        script.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, shellfold_cli::EXIT_FAILED, "{err}");
+    assert!(err.contains("step 1") && err.contains("diverged"), "{err}");
+    let obj = std::fs::read_to_string(dir.join("explicit.obj")).unwrap();
+    assert!(!obj.contains("NaN") && !obj.contains("inf"));
+}

@@ -6,6 +6,7 @@
 //! scripts with recordings and images comes next.
 
 mod commands;
+pub mod export;
 
 use std::ffi::OsString;
 use std::io::Write;
@@ -33,6 +34,8 @@ pub enum Command {
     Check(commands::check::Args),
     /// Read a FOLD crease pattern and report its mesh and creases.
     Inspect(commands::inspect::Args),
+    /// Fold a script and write its final state (OBJ and FOLD).
+    Run(commands::run::Args),
     /// Write a triangulated rectangular sheet as a FOLD file.
     Sheet(commands::sheet::Args),
 }
@@ -74,6 +77,7 @@ where
     let res = match &cli.command {
         Command::Check(a) => commands::check::run(a, out),
         Command::Inspect(a) => commands::inspect::run(a, out),
+        Command::Run(a) => commands::run::run(a, out),
         Command::Sheet(a) => commands::sheet::run(a, out),
     };
     match res {

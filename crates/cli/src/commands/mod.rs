@@ -2,4 +2,5 @@
 
 pub mod check;
 pub mod inspect;
+pub mod run;
 pub mod sheet;
