@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use shell_core::energy::AngleParam;
-use shell_core::script::{build, parse_script, Step};
+use shell_core::script::Step;
 use shell_core::Ramp;
 
 use crate::CliError;
@@ -22,11 +22,7 @@ pub struct Args {
 /// # Errors
 /// [`CliError`] (bad input) naming the file, line and step of the first problem.
 pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
-    let name = args.script.display().to_string();
-    let text = std::fs::read_to_string(&args.script)
-        .map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
-    let script = parse_script(&text, &name).map_err(|e| CliError::bad_input(e.to_string()))?;
-    let mut sim = build(&script).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
+    let (name, script, mut sim) = super::load_script(&args.script)?;
     let (w, h) = (script.paper.width, script.paper.height);
     let mut folds = 0;
     for (k, st) in script.steps.iter().enumerate() {

@@ -5,7 +5,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use shell_core::script::{apply, build, parse_script, ScriptEvent};
+use shell_core::script::{apply, ScriptEvent};
 
 use crate::{export, CliError, EXIT_FAILED};
 
@@ -28,11 +28,7 @@ pub struct Args {
 /// [`CliError`] with status 2 for a bad script (nothing is written), 1 when the simulation
 /// fails (the last good state is written, and the error names the step).
 pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
-    let name = args.script.display().to_string();
-    let text = std::fs::read_to_string(&args.script)
-        .map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
-    let script = parse_script(&text, &name).map_err(|e| CliError::bad_input(e.to_string()))?;
-    let mut sim = build(&script).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
+    let (name, script, mut sim) = super::load_script(&args.script)?;
     let stem = args
         .script
         .file_stem()
