@@ -564,3 +564,73 @@ fn pins_follow_a_moving_target_exactly() {
         "the sheet follows the lifted edge: mean z {zmean}"
     );
 }
+
+#[test]
+fn a_step_limiter_caps_newton_steps() {
+    // A limiter that allows only a tenth of each step: the solve still converges (more
+    // iterations), and the limiter is asked on every iteration.
+    struct Tenth(usize);
+    impl shell_core::integrate::StepLimiter for Tenth {
+        fn max_step(&mut self, _: &[Vec3], _: &[Vec3]) -> f64 {
+            self.0 += 1;
+            0.1
+        }
+    }
+    let mut mesh = sheet(0.04, 0.04, 0.01);
+    fold(&mut mesh, [0.0, 0.02], [0.04, 0.02], 30.0);
+    let mat = Material::preset("cloth-like").unwrap();
+    let mut model = ShellModel::new(&mesh, &mat, &ModelOptions::default()).unwrap();
+    let sched = ramp_all(&model, 30f64.to_radians(), 0.0, 0.1);
+    let mut state = State::flat(&mesh);
+    let pins = pin_where(&mesh, &state, |p| p[1] < 0.01);
+    let mut params = SolverParams::new(Integrator::BackwardEuler);
+    params.max_newton_iterations = 400;
+    let mut ws = Workspace::new();
+    let mut lim = Tenth(0);
+    let d = shell_core::integrate::step_with(
+        &params, &mut model, &mut state, &pins, &sched, 0.05, &mut ws, &mut lim,
+    )
+    .unwrap();
+    assert!(
+        lim.0 >= d.newton_iterations.saturating_sub(d.substeps),
+        "asked {} times for {} iterations",
+        lim.0,
+        d.newton_iterations
+    );
+    assert!(lim.0 > 5);
+}
+
+#[test]
+fn ramps_overlap_and_a_later_ramp_takes_over() {
+    let mut mesh = sheet(0.04, 0.04, 0.02);
+    fold(&mut mesh, [0.0, 0.02], [0.04, 0.02], 90.0);
+    let mat = Material::preset("kami").unwrap();
+    let mut model = ShellModel::new(&mesh, &mat, &ModelOptions::default()).unwrap();
+    let hs: Vec<usize> = (0..model.hinges().len()).take(2).collect();
+    let mut s = Schedule::new();
+    let r = |hinge, from: f64, to: f64, start, duration, ramp| AngleRamp {
+        hinge,
+        from,
+        to,
+        start,
+        duration,
+        ramp,
+    };
+    s.push(r(hs[0], 0.0, 1.0, 0.0, 1.0, Ramp::Linear)).unwrap();
+    s.push(r(hs[1], 0.0, -1.0, 0.5, 1.0, Ramp::Smoothstep))
+        .unwrap();
+    // Same hinge: from t = 2 a second ramp takes it from 1 back to 0.5.
+    s.push(r(hs[0], 1.0, 0.5, 2.0, 1.0, Ramp::Linear)).unwrap();
+    let at = |model: &mut ShellModel, t: f64| {
+        s.apply(model, t).unwrap();
+        (model.rest_angles()[hs[0]], model.rest_angles()[hs[1]])
+    };
+    assert_eq!(at(&mut model, 0.5), (0.5, 0.0));
+    let (a, b) = at(&mut model, 1.0);
+    assert_eq!(a, 1.0);
+    assert!((b - -0.5).abs() < 1e-12, "smoothstep half-way: {b}");
+    assert_eq!(at(&mut model, 1.5), (1.0, -1.0));
+    assert_eq!(at(&mut model, 2.5), (0.75, -1.0));
+    assert_eq!(at(&mut model, 9.0), (0.5, -1.0));
+    assert!(s.push(r(hs[0], 0.0, 1.0, 0.0, -1.0, Ramp::Linear)).is_err());
+}

@@ -7,6 +7,8 @@ mod newton;
 mod params;
 mod step;
 
-pub use newton::{NewtonReport, Objective};
+pub use newton::{NewtonReport, NoLimit, Objective, StepLimiter};
 pub use params::{Damping, HessianChoice, Integrator, SolverParams};
-pub use step::{settle, step, SettleReport, StepError, Workspace, SETTLE_RESIDUAL, SETTLE_SPEED};
+pub use step::{
+    settle, step, step_with, SettleReport, StepError, Workspace, SETTLE_RESIDUAL, SETTLE_SPEED,
+};

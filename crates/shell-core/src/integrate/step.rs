@@ -3,7 +3,7 @@
 //! sub-step back after easy steps, and giving up with a clear error below a minimum.
 
 use super::explicit::explicit_substep;
-use super::newton::{minimize, Buffers, NoLimit, Objective};
+use super::newton::{minimize, Buffers, NoLimit, Objective, StepLimiter};
 use super::params::{Integrator, SolverParams};
 use crate::assembly::{Assembler, Pattern};
 use crate::constraints::Pins;
@@ -99,6 +99,25 @@ pub fn step(
     dt: f64,
     ws: &mut Workspace,
 ) -> Result<StepDiagnostics, StepError> {
+    step_with(params, model, state, pins, schedule, dt, ws, &mut NoLimit)
+}
+
+/// [`step`] with a [`StepLimiter`] that caps every Newton step of the implicit integrators
+/// (the hook for continuous collision detection).
+///
+/// # Errors
+/// As [`step`].
+#[allow(clippy::too_many_arguments)]
+pub fn step_with(
+    params: &SolverParams,
+    model: &mut ShellModel,
+    state: &mut State,
+    pins: &Pins,
+    schedule: &Schedule,
+    dt: f64,
+    ws: &mut Workspace,
+    limiter: &mut dyn StepLimiter,
+) -> Result<StepDiagnostics, StepError> {
     params.validate().map_err(StepError::Invalid)?;
     if !(dt > 0.0 && dt.is_finite()) {
         return Err(StepError::Invalid(format!(
@@ -136,7 +155,7 @@ pub fn step(
     while state.t < t_end - 1e-12 * dt {
         h = h.min(t_end - state.t);
         let saved = state.clone();
-        let outcome = substep(params, model, state, pins, schedule, h, ws, floor);
+        let outcome = substep(params, model, state, pins, schedule, h, ws, floor, limiter);
         match outcome {
             Ok(iters) => {
                 model.update_angle_branches(&state.x);
@@ -210,6 +229,7 @@ fn substep(
     h: f64,
     ws: &mut Workspace,
     floor: f64,
+    limiter: &mut dyn StepLimiter,
 ) -> Result<(usize, usize, f64, f64), String> {
     let t1 = state.t + h;
     // Rest angles of the step's end: what the implicit methods solve for. Their work on the
@@ -240,7 +260,7 @@ fn substep(
             .map_err(|e| e.to_string())?;
             (1, 0, 0.0, 0.0)
         }
-        _ => implicit_substep(params, model, state, pins, h, ws)?,
+        _ => implicit_substep(params, model, state, pins, h, ws, limiter)?,
     };
     state.t = t1;
     if !state.is_finite() {
@@ -267,6 +287,7 @@ fn implicit_substep(
     pins: &Pins,
     h: f64,
     ws: &mut Workspace,
+    limiter: &mut dyn StepLimiter,
 ) -> Result<(usize, usize, f64, f64), String> {
     let n = state.len();
     let pat = ws.pattern.as_ref().expect("prepared");
@@ -352,7 +373,7 @@ fn implicit_substep(
         params.max_newton_iterations,
         params.step_tolerance * scale,
         params.hessian,
-        &mut NoLimit,
+        limiter,
     )
     .map_err(|f| f.to_string())?;
     // Velocities and accelerations from the new positions.
