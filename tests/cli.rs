@@ -172,4 +172,76 @@ fn a_diverging_run_exits_1_and_keeps_the_last_good_state() {
     assert!(err.contains("step 1") && err.contains("diverged"), "{err}");
     let obj = std::fs::read_to_string(dir.join("explicit.obj")).unwrap();
     assert!(!obj.contains("NaN") && !obj.contains("inf"));
+    // The recording so far is a finished, readable MCAP.
+    let bytes = std::fs::read(dir.join("explicit.mcap")).unwrap();
+    let mut n = 0;
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        m.unwrap();
+        n += 1;
+    }
+    assert!(n >= 2, "{n} messages");
+}
+
+#[test]
+fn run_records_a_valid_mcap_and_reruns_byte_identically() {
+    use prost::Message as _;
+    let script =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/valley-fold-in-half.toml");
+    let dirs: Vec<_> = (0..2)
+        .map(|k| std::env::temp_dir().join(format!("shellfold-mcap-{}-{k}", std::process::id())))
+        .collect();
+    for d in &dirs {
+        let (code, _, err) = run(&[
+            "run",
+            script.to_str().unwrap(),
+            "--out",
+            d.to_str().unwrap(),
+            "--fps",
+            "10",
+            "-q",
+        ]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let bytes = std::fs::read(dirs[0].join("valley-fold-in-half.mcap")).unwrap();
+    assert_eq!(
+        bytes,
+        std::fs::read(dirs[1].join("valley-fold-in-half.mcap")).unwrap(),
+        "re-run differs"
+    );
+    let mut count = std::collections::BTreeMap::<String, usize>::new();
+    let mut last_time = 0u64;
+    let mut vertices = 0;
+    for msg in mcap::MessageStream::new(&bytes).unwrap() {
+        let msg = msg.unwrap();
+        *count.entry(msg.channel.topic.clone()).or_default() += 1;
+        assert_eq!(msg.channel.message_encoding, "protobuf");
+        assert!(msg.log_time >= last_time || msg.channel.topic == "/sim/topology");
+        last_time = last_time.max(msg.log_time);
+        match msg.channel.topic.as_str() {
+            "/sim/state" => {
+                let s = shellfold_cli::record::messages::State::decode(&*msg.data).unwrap();
+                assert!(s.positions.iter().all(|p| p.is_finite()));
+                vertices = s.positions.len() / 3;
+            }
+            "/viz/paper" => {
+                let u = shellfold_cli::record::messages::SceneUpdate::decode(&*msg.data).unwrap();
+                assert_eq!(u.entities[0].triangles[0].points.len() % 3, 0);
+            }
+            "/sim/topology" => {
+                let t = shellfold_cli::record::messages::Topology::decode(&*msg.data).unwrap();
+                assert_eq!(t.triangles.len() % 3, 0);
+                assert_eq!(t.edge_kinds.len() * 2, t.edges.len());
+            }
+            _ => {}
+        }
+    }
+    // 3 s at 10 frames per second plus the first frame; topology at the start and after the fold.
+    assert_eq!(count["/sim/state"], 31, "{count:?}");
+    assert_eq!(count["/viz/paper"], 31);
+    assert_eq!(count["/viz/creases"], 31);
+    assert_eq!(count["/sim/edges"], 31);
+    assert_eq!(count["/sim/diagnostics"], 30);
+    assert_eq!(count["/sim/topology"], 2);
+    assert!(vertices > 300);
+    assert_eq!(last_time, 3_000_000_000);
 }

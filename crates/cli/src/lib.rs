@@ -7,6 +7,7 @@
 
 mod commands;
 pub mod export;
+pub mod record;
 
 use std::ffi::OsString;
 use std::io::Write;

@@ -25,8 +25,9 @@ use crate::assembly::{sym_matvec, Pattern};
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct LinearOptions {
     /// Reuse the last numeric factorisation as a CG preconditioner while it pays: CG gives
-    /// up (and the matrix is refactored) once its time exceeds half of what a factorisation
-    /// costs, measured as the run goes.
+    /// up (and the matrix is refactored) after as many iterations as cost about half a
+    /// factorisation, estimated from the factor's size (not from timings, so results are
+    /// the same on every machine).
     pub reuse_factorization: bool,
     /// CG iterations allowed before giving up on the old factor and refactoring.
     pub max_cg_iterations: usize,
@@ -77,8 +78,8 @@ pub struct LinearSolver {
     pub stats: LinearStats,
     /// CG iterations of the last reuse (a refactor is forced when it grows).
     last_cg: usize,
-    /// Running mean of one numeric factorisation's time (s), the budget PCG must beat.
-    factor_time: f64,
+    /// CG iterations that cost about half a numeric factorisation.
+    cg_budget: usize,
 }
 
 /// The linear solve failed even with regularisation.
@@ -104,6 +105,12 @@ impl LinearSolver {
             .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
             .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
         let l_values = vec![0.0; symbolic.len_val()];
+        // A factorisation costs about nnz(L)²/n flops, a CG iteration about 2 nnz(L) (two
+        // triangular solves; the product with A is cheaper): half a factorisation buys about
+        // nnz(L)/(4n) iterations.
+        let cg_budget = ((symbolic.len_val() as f64 / (4.0 * pat.n.max(1) as f64)).round()
+            as usize)
+            .clamp(2, 60);
         Ok(LinearSolver {
             symbolic,
             l_values,
@@ -116,7 +123,7 @@ impl LinearSolver {
                 ..LinearStats::default()
             },
             last_cg: 0,
-            factor_time: 0.0,
+            cg_budget,
         })
     }
 
@@ -161,12 +168,6 @@ impl LinearSolver {
                 Default::default(),
             );
             self.stats.factorizations += 1;
-            let dt = t0.elapsed().as_secs_f64() / (attempt + 1) as f64;
-            self.factor_time = if self.factor_time == 0.0 {
-                dt
-            } else {
-                0.8 * self.factor_time + 0.2 * dt
-            };
             if res.is_ok() {
                 if attempt > 0 {
                     self.stats.regularized += 1;
@@ -214,7 +215,7 @@ impl LinearSolver {
         let t0 = std::time::Instant::now();
         let try_reuse = opts.reuse_factorization
             && self.have_factor
-            && self.last_cg <= opts.max_cg_iterations / 2;
+            && self.last_cg <= opts.max_cg_iterations.min(self.cg_budget) / 2;
         if try_reuse && self.pcg(pat, values, b, x, opts) {
             self.stats.reused += 1;
             self.stats.solve_seconds += t0.elapsed().as_secs_f64();
@@ -251,14 +252,8 @@ impl LinearSolver {
         let mut p = z.clone();
         let mut ap = vec![0.0; n];
         let mut rz = dot(&r, &z);
-        let start = std::time::Instant::now();
-        for it in 1..=opts.max_cg_iterations {
-            if start.elapsed().as_secs_f64() > 0.5 * self.factor_time {
-                // Refactoring is cheaper from here on.
-                self.stats.cg_iterations += it - 1;
-                self.last_cg = usize::MAX;
-                return false;
-            }
+        let budget = opts.max_cg_iterations.min(self.cg_budget);
+        for it in 1..=budget {
             sym_matvec(pat, values, &p, &mut ap);
             let pap = dot(&p, &ap);
             if pap.is_nan() || pap <= 0.0 || !pap.is_finite() {
@@ -285,7 +280,7 @@ impl LinearSolver {
                 p[i] = z[i] + beta * p[i];
             }
         }
-        self.stats.cg_iterations += opts.max_cg_iterations;
+        self.stats.cg_iterations += budget;
         self.last_cg = usize::MAX;
         false
     }

@@ -515,6 +515,11 @@ impl Simulation {
         )?)
     }
 
+    /// True when the last step (`last`) ended at equilibrium ([`integrate::is_settled`]).
+    pub fn is_settled(&self, last: &StepDiagnostics) -> bool {
+        integrate::is_settled(&self.params, &self.model, &self.state, &self.schedule, last)
+    }
+
     /// Steps by `dt` until equilibrium or `max_time` (see [`integrate::settle`]).
     ///
     /// # Errors

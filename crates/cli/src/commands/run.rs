@@ -1,12 +1,13 @@
-//! `shellfold run SCRIPT --out DIR`: fold a script and write its final state as
-//! `DIR/<name>.obj` and `DIR/<name>.fold`. (The MCAP recording and PNG images come with the
-//! recording and rendering work.)
+//! `shellfold run SCRIPT --out DIR`: fold a script, record it to `DIR/<name>.mcap` and write
+//! its final state as `DIR/<name>.obj` and `DIR/<name>.fold`. (PNG images come with the
+//! renderer.)
 
 use std::io::Write;
 use std::path::PathBuf;
 
 use shell_core::script::{apply, ScriptEvent};
 
+use crate::record::Recorder;
 use crate::{export, CliError, EXIT_FAILED};
 
 /// Arguments of `run`.
@@ -20,6 +21,9 @@ pub struct Args {
     /// Print nothing but errors.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Recorded frames per second of simulated time.
+    #[arg(long, default_value_t = 30.0)]
+    pub fps: f64,
 }
 
 /// Runs `run`.
@@ -35,13 +39,49 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
         .map_or_else(|| "fold".to_string(), |s| s.to_string_lossy().into_owned());
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::bad_input(format!("{}: {e}", args.out.display())))?;
+    if !(args.fps.is_finite() && args.fps > 0.0) {
+        return Err(CliError::bad_input(format!(
+            "--fps {} must be positive",
+            args.fps
+        )));
+    }
+    let text = std::fs::read_to_string(&args.script).unwrap_or_default();
+    let mcap_path = args.out.join(format!("{stem}.mcap"));
+    let mut rec = Recorder::create(&mcap_path, &text).map_err(CliError::bad_input)?;
+    let mut rec_err: Option<String> = None;
+    let mut keep = |r: Result<(), String>| {
+        if let Err(e) = r {
+            rec_err.get_or_insert(e);
+        }
+    };
+    keep(rec.topology(&sim, 0));
+    keep(rec.frame(&sim, None));
     let t0 = std::time::Instant::now();
     let mut steps = 0usize;
-    let result = apply(&script, &mut sim, |_, e| {
-        if let ScriptEvent::Stepped(_) = e {
+    let period = 1.0 / args.fps;
+    let mut next_frame = period;
+    let mut vertices = sim.mesh().n_vertices();
+    let result = apply(&script, &mut sim, |s, e| match e {
+        ScriptEvent::Stepped(d) => {
             steps += 1;
+            if s.state().t >= next_frame - 1e-9 * period {
+                keep(rec.frame(s, Some(d)));
+                while next_frame <= s.state().t + 1e-9 * period {
+                    next_frame += period;
+                }
+            }
         }
+        ScriptEvent::Surgery => {
+            keep(rec.topology(s, vertices));
+            vertices = s.mesh().n_vertices();
+        }
+        ScriptEvent::Begin(_) => {}
     });
+    // The recording is finished whatever happened, so it stays a valid file.
+    keep(rec.finish());
+    if let Some(e) = rec_err {
+        return Err(CliError::bad_input(format!("{}: {e}", mcap_path.display())));
+    }
     // Whatever happened, the last good state is written.
     let obj = args.out.join(format!("{stem}.obj"));
     let fold = args.out.join(format!("{stem}.fold"));
@@ -61,9 +101,10 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
         let energy = sim.energy().map(|e| e.total()).unwrap_or(f64::NAN);
         writeln!(
             out,
-            "{name}: {steps} steps, t = {:.3} s, final energy {energy:.4e} J, {:.2} s wall\n  wrote {} and {}",
+            "{name}: {steps} steps, t = {:.3} s, final energy {energy:.4e} J, {:.2} s wall\n  wrote {}, {} and {}",
             sim.state().t,
             t0.elapsed().as_secs_f64(),
+            mcap_path.display(),
             obj.display(),
             fold.display()
         )

@@ -10,5 +10,6 @@ mod step;
 pub use newton::{NewtonReport, NoLimit, Objective, StepLimiter};
 pub use params::{Damping, HessianChoice, Integrator, SolverParams};
 pub use step::{
-    settle, step, step_with, SettleReport, StepError, Workspace, SETTLE_RESIDUAL, SETTLE_SPEED,
+    is_settled, settle, step, step_with, SettleReport, StepError, Workspace, SETTLE_RESIDUAL,
+    SETTLE_SPEED,
 };

@@ -431,6 +431,29 @@ pub const SETTLE_SPEED: f64 = 1e-3;
 /// [`settle`]'s limit on the net force per mass of a free vertex (m/s²).
 pub const SETTLE_RESIDUAL: f64 = 1e-3;
 
+/// [`settle`]'s equilibrium test after a step with diagnostics `last`: the schedule has
+/// finished, every vertex is slower than [`SETTLE_SPEED`] sheet diagonals per second (any
+/// speed for quasi-static), and the largest net force per mass on a free vertex is below
+/// [`SETTLE_RESIDUAL`].
+pub fn is_settled(
+    params: &SolverParams,
+    model: &ShellModel,
+    state: &State,
+    schedule: &Schedule,
+    last: &StepDiagnostics,
+) -> bool {
+    let rp = model.rest_positions();
+    let (lo, hi) = rp.iter().fold(
+        (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    );
+    let size = (hi - lo).norm().max(f64::MIN_POSITIVE);
+    let vmax = state.v.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let done = state.t >= schedule.end_time();
+    let still = params.integrator == Integrator::QuasiStatic || vmax < SETTLE_SPEED * size;
+    done && still && last.residual < SETTLE_RESIDUAL
+}
+
 /// What [`settle`] found.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SettleReport {
@@ -463,12 +486,6 @@ pub fn settle(
     ws: &mut Workspace,
     mut on_step: impl FnMut(&State, &StepDiagnostics),
 ) -> Result<SettleReport, StepError> {
-    let rp = model.rest_positions();
-    let (lo, hi) = rp.iter().fold(
-        (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
-        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
-    );
-    let size = (hi - lo).norm().max(f64::MIN_POSITIVE);
     let t0 = state.t;
     let mut steps = 0;
     let mut last = StepDiagnostics::default();
@@ -477,10 +494,7 @@ pub fn settle(
         last = step(params, model, state, pins, schedule, h, ws)?;
         steps += 1;
         on_step(state, &last);
-        let vmax = state.v.iter().map(|v| v.norm()).fold(0.0, f64::max);
-        let done = state.t >= schedule.end_time();
-        let still = params.integrator == Integrator::QuasiStatic || vmax < SETTLE_SPEED * size;
-        if done && still && last.residual < SETTLE_RESIDUAL {
+        if is_settled(params, model, state, schedule, &last) {
             return Ok(SettleReport {
                 settled: true,
                 time: state.t - t0,

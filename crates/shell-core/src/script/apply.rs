@@ -80,22 +80,12 @@ pub fn apply(
                 };
                 sim.fold(&creases, f.duration, ramp, param).map_err(fail)?;
                 on_event(sim, ScriptEvent::Surgery);
-                run_for(sim, dt, f.duration, &mut on_event).map_err(fail)?;
+                run_for(sim, dt, f.duration, false, &mut on_event).map_err(fail)?;
             }
             Step::Pin(p) => pin(sim, p, w, h, true).map_err(fail)?,
             Step::Unpin(p) => pin(sim, p, w, h, false).map_err(fail)?,
             Step::Settle(s) => {
-                if s.until_rest {
-                    let mut events = Vec::new();
-                    sim.settle(dt, s.duration, |_, d| events.push(d.clone()))
-                        .map_err(fail)?;
-                    // Replayed after the fact: `settle` holds the simulation while it runs.
-                    for d in &events {
-                        on_event(sim, ScriptEvent::Stepped(d));
-                    }
-                } else {
-                    run_for(sim, dt, s.duration, &mut on_event).map_err(fail)?;
-                }
+                run_for(sim, dt, s.duration, s.until_rest, &mut on_event).map_err(fail)?;
             }
         }
     }
@@ -119,10 +109,12 @@ pub fn fold_lines(f: &FoldStep, w: f64, h: f64) -> Result<Vec<CreaseLine>, Strin
         .collect()
 }
 
+/// Steps for `duration` (stopping early at equilibrium when `until_rest`).
 fn run_for(
     sim: &mut Simulation,
     dt: f64,
     duration: f64,
+    until_rest: bool,
     on_event: &mut impl FnMut(&Simulation, ScriptEvent),
 ) -> Result<(), SimError> {
     let mut left = duration;
@@ -131,6 +123,9 @@ fn run_for(
         let d = sim.step(h)?;
         on_event(sim, ScriptEvent::Stepped(&d));
         left -= h;
+        if until_rest && sim.is_settled(&d) {
+            break;
+        }
     }
     Ok(())
 }

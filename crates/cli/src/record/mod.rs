@@ -1,0 +1,13 @@
+//! The MCAP recording of a run: protobuf messages, zstd chunks, log time = simulation time.
+//!
+//! Channels: `/viz/paper` and `/viz/creases` (`foxglove.SceneUpdate`, self-contained per frame
+//! so players can seek), `/sim/state`, `/sim/topology` (at the start and after each surgery),
+//! `/sim/edges`, `/sim/diagnostics` (shellfold's own messages, `proto/shellfold.proto`), and a
+//! Metadata record with the script and the program version.
+
+pub mod messages;
+mod schema;
+mod writer;
+
+pub use schema::descriptor_set;
+pub use writer::Recorder;

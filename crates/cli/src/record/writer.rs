@@ -1,0 +1,285 @@
+//! Writing the recording.
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::Path;
+
+use fold_mesh::{Assignment, EdgeKind};
+use prost::Message;
+use shell_core::{Simulation, StepDiagnostics};
+
+use super::messages as m;
+use super::schema::descriptor_set;
+
+/// Front and back colours of the paper, and the crease colours (RGBA, 0–1).
+const FRONT: [f64; 4] = [0.85, 0.2, 0.2, 1.0];
+const VALLEY: [f64; 4] = [0.1, 0.3, 0.9, 1.0];
+const MOUNTAIN: [f64; 4] = [0.9, 0.5, 0.1, 1.0];
+
+/// An open recording.
+pub struct Recorder {
+    w: mcap::Writer<BufWriter<File>>,
+    paper: u16,
+    creases: u16,
+    state: u16,
+    topology: u16,
+    edges: u16,
+    diagnostics: u16,
+    seq: u32,
+    frame: u64,
+}
+
+fn color(c: [f64; 4]) -> Option<m::Color> {
+    Some(m::Color {
+        r: c[0],
+        g: c[1],
+        b: c[2],
+        a: c[3],
+    })
+}
+
+fn nanos(t: f64) -> u64 {
+    (t.max(0.0) * 1e9).round() as u64
+}
+
+impl Recorder {
+    /// Creates `path` and writes the schemas, channels and the metadata (`script` text,
+    /// program version).
+    ///
+    /// # Errors
+    /// The I/O or MCAP error, as text naming the path.
+    pub fn create(path: &Path, script: &str) -> Result<Recorder, String> {
+        let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
+        let file = File::create(path).map_err(|e| err(&e))?;
+        // One compression thread: the bytes do not depend on the machine.
+        let mut w = mcap::WriteOptions::new()
+            .compression(Some(mcap::Compression::Zstd))
+            .compression_threads(0)
+            .profile("")
+            .create(BufWriter::new(file))
+            .map_err(|e| err(&e))?;
+        let fox = descriptor_set(true);
+        let own = descriptor_set(false);
+        let scene = w
+            .add_schema("foxglove.SceneUpdate", "protobuf", &fox)
+            .map_err(|e| err(&e))?;
+        let s_state = w
+            .add_schema("shellfold.State", "protobuf", &own)
+            .map_err(|e| err(&e))?;
+        let s_topo = w
+            .add_schema("shellfold.Topology", "protobuf", &own)
+            .map_err(|e| err(&e))?;
+        let s_edges = w
+            .add_schema("shellfold.Edges", "protobuf", &own)
+            .map_err(|e| err(&e))?;
+        let s_diag = w
+            .add_schema("shellfold.Diagnostics", "protobuf", &own)
+            .map_err(|e| err(&e))?;
+        let none = BTreeMap::new();
+        let mut ch = |schema: u16, topic: &str| w.add_channel(schema, topic, "protobuf", &none);
+        let paper = ch(scene, "/viz/paper").map_err(|e| err(&e))?;
+        let creases = ch(scene, "/viz/creases").map_err(|e| err(&e))?;
+        let state = ch(s_state, "/sim/state").map_err(|e| err(&e))?;
+        let topology = ch(s_topo, "/sim/topology").map_err(|e| err(&e))?;
+        let edges = ch(s_edges, "/sim/edges").map_err(|e| err(&e))?;
+        let diagnostics = ch(s_diag, "/sim/diagnostics").map_err(|e| err(&e))?;
+        let mut meta = BTreeMap::new();
+        meta.insert("script".to_string(), script.to_string());
+        meta.insert(
+            "program".to_string(),
+            format!("shellfold {}", env!("CARGO_PKG_VERSION")),
+        );
+        w.write_metadata(&mcap::records::Metadata {
+            name: "shellfold".into(),
+            metadata: meta,
+        })
+        .map_err(|e| err(&e))?;
+        Ok(Recorder {
+            w,
+            paper,
+            creases,
+            state,
+            topology,
+            edges,
+            diagnostics,
+            seq: 0,
+            frame: 0,
+        })
+    }
+
+    fn put(&mut self, channel: u16, t: f64, data: &[u8]) -> Result<(), String> {
+        self.seq += 1;
+        let header = mcap::records::MessageHeader {
+            channel_id: channel,
+            sequence: self.seq,
+            log_time: nanos(t),
+            publish_time: nanos(t),
+        };
+        self.w
+            .write_to_known_channel(&header, data)
+            .map_err(|e| e.to_string())
+    }
+
+    /// `/sim/topology` for the current mesh; `first_new_vertex` marks what the last surgery
+    /// added.
+    ///
+    /// # Errors
+    /// The MCAP error.
+    pub fn topology(&mut self, sim: &Simulation, first_new_vertex: usize) -> Result<(), String> {
+        let mesh = sim.mesh();
+        let msg = m::Topology {
+            topology_version: sim.topology_version(),
+            triangles: mesh
+                .triangles()
+                .iter()
+                .flat_map(|t| t.map(|v| v.0))
+                .collect(),
+            edges: mesh
+                .edges()
+                .flat_map(|e| mesh.edge_vertices(e).map(|v| v.0))
+                .collect(),
+            edge_kinds: mesh
+                .edges()
+                .map(|e| match mesh.edge_kind(e) {
+                    EdgeKind::Boundary => 'B',
+                    EdgeKind::Plain => 'P',
+                    EdgeKind::Crease(c) => c.assignment.letter(),
+                })
+                .collect(),
+            material_coords: mesh.uvs().iter().flat_map(|p| [p[0], p[1]]).collect(),
+            first_new_vertex: first_new_vertex as u32,
+        };
+        self.put(self.topology, sim.state().t, &msg.encode_to_vec())
+    }
+
+    /// One frame: the paper and creases for viewers, the state, edge angles and diagnostics.
+    ///
+    /// # Errors
+    /// The MCAP error.
+    pub fn frame(
+        &mut self,
+        sim: &Simulation,
+        diag: Option<&StepDiagnostics>,
+    ) -> Result<(), String> {
+        let t = sim.state().t;
+        let mesh = sim.mesh();
+        let x = &sim.state().x;
+        let p3 = |v: fold_mesh::VertexId| m::Point3 {
+            x: x[v.idx()].x,
+            y: x[v.idx()].y,
+            z: x[v.idx()].z,
+        };
+        let identity = Some(m::Pose {
+            position: Some(m::Vector3 {
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+            }),
+            orientation: Some(m::Quaternion {
+                x: 0.0,
+                y: 0.0,
+                z: 0.0,
+                w: 1.0,
+            }),
+        });
+        // Self-contained triangles (three points each) so any frame renders alone.
+        let tris = m::TriangleListPrimitive {
+            pose: identity.clone(),
+            points: mesh.triangles().iter().flat_map(|t| t.map(p3)).collect(),
+            color: color(FRONT),
+            colors: Vec::new(),
+            indices: Vec::new(),
+        };
+        let paper = m::SceneUpdate {
+            entities: vec![m::SceneEntity {
+                frame_id: "world".into(),
+                id: "paper".into(),
+                frame_locked: false,
+                lines: Vec::new(),
+                triangles: vec![tris],
+            }],
+        };
+        self.put(self.paper, t, &paper.encode_to_vec())?;
+        let mut points = Vec::new();
+        let mut colors = Vec::new();
+        for e in mesh.edges() {
+            if let EdgeKind::Crease(c) = mesh.edge_kind(e) {
+                let col = match c.assignment {
+                    Assignment::Mountain => MOUNTAIN,
+                    _ => VALLEY,
+                };
+                for v in mesh.edge_vertices(e) {
+                    points.push(p3(v));
+                    colors.push(color(col).expect("some"));
+                }
+            }
+        }
+        let lines = m::SceneUpdate {
+            entities: vec![m::SceneEntity {
+                frame_id: "world".into(),
+                id: "creases".into(),
+                frame_locked: false,
+                lines: vec![m::LinePrimitive {
+                    r#type: 2,
+                    pose: identity,
+                    thickness: 2.0,
+                    scale_invariant: true,
+                    points,
+                    color: color(VALLEY),
+                    colors,
+                    indices: Vec::new(),
+                }],
+                triangles: Vec::new(),
+            }],
+        };
+        self.put(self.creases, t, &lines.encode_to_vec())?;
+        let state = m::State {
+            frame: self.frame,
+            time: t,
+            topology_version: sim.topology_version(),
+            positions: x.iter().flat_map(|p| [p.x, p.y, p.z]).collect(),
+        };
+        self.put(self.state, t, &state.encode_to_vec())?;
+        let model = sim.model();
+        let angles = model.angles(x);
+        let edges = m::Edges {
+            time: t,
+            edge: model.hinges().iter().map(|h| h.edge.0).collect(),
+            rest_angle: model.rest_angles().iter().map(|a| a.to_degrees()).collect(),
+            angle: angles.iter().map(|a| a.to_degrees()).collect(),
+        };
+        self.put(self.edges, t, &edges.encode_to_vec())?;
+        if let Some(d) = diag {
+            let msg = m::Diagnostics {
+                time: t,
+                dt: d.dt,
+                min_substep: d.min_substep,
+                substeps: d.substeps as u32,
+                rejected: d.rejected as u32,
+                newton_iterations: d.newton_iterations as u32,
+                line_search_steps: d.line_search_steps as u32,
+                cg_iterations: d.cg_iterations as u32,
+                factorizations: d.factorizations as u32,
+                residual: d.residual,
+                stretch: d.energy.stretch,
+                bend: d.energy.bend,
+                crease: d.energy.crease,
+                gravity: d.energy.gravity,
+                kinetic: d.kinetic,
+                total: d.total_energy(),
+            };
+            self.put(self.diagnostics, t, &msg.encode_to_vec())?;
+        }
+        self.frame += 1;
+        Ok(())
+    }
+
+    /// Writes the summary and index: the file is complete and valid.
+    ///
+    /// # Errors
+    /// The MCAP error.
+    pub fn finish(mut self) -> Result<(), String> {
+        self.w.finish().map(|_| ()).map_err(|e| e.to_string())
+    }
+}
