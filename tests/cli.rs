@@ -245,3 +245,39 @@ fn run_records_a_valid_mcap_and_reruns_byte_identically() {
     assert!(vertices > 300);
     assert_eq!(last_time, 3_000_000_000);
 }
+
+#[test]
+fn crease_writes_the_flat_pattern_of_a_script() {
+    let script =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/valley-fold-in-half.toml");
+    let dir = std::env::temp_dir().join(format!("shellfold-crease-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("half.fold");
+    let (code, out, err) = run(&[
+        "crease",
+        script.to_str().unwrap(),
+        "--out",
+        f.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("crease edges"), "{out}");
+    let pat = fold_mesh::fold_format::read_fold_file(&f).unwrap();
+    pat.mesh.validate().unwrap();
+    let valleys: Vec<f64> = pat
+        .mesh
+        .edges()
+        .filter_map(|e| pat.mesh.edge_kind(e).crease().map(|c| c.angle_deg))
+        .collect();
+    assert!(
+        valleys.len() >= 10 && valleys.iter().all(|&a| a == 170.0),
+        "{valleys:?}"
+    );
+    // The crease line lies on y = 0.075 of the flat sheet.
+    for e in pat.mesh.edges() {
+        if pat.mesh.edge_kind(e).is_crease() {
+            for v in pat.mesh.edge_vertices(e) {
+                assert!((pat.mesh.uv(v)[1] - 0.075).abs() < 1e-12);
+            }
+        }
+    }
+}

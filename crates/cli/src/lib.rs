@@ -1,9 +1,10 @@
 //! The `shellfold` command line as a library: [`run`] parses arguments and executes a
 //! command, so tests (and the Python package) call exactly what the binary does.
 //!
-//! Commands so far: `check` (parse a fold script and cut its creases), `inspect` (read a FOLD
-//! crease pattern and report it) and `sheet` (write a triangulated sheet as FOLD). Running
-//! scripts with recordings and images comes next.
+//! Commands: `run` (fold a script: MCAP recording, OBJ and FOLD of the result), `check`
+//! (parse a script and cut its creases), `crease` (a script's flat crease pattern as FOLD),
+//! `inspect` (read a FOLD crease pattern and report it) and `sheet` (a triangulated sheet as
+//! FOLD).
 
 mod commands;
 pub mod export;
@@ -33,6 +34,8 @@ pub struct Cli {
 pub enum Command {
     /// Parse a fold script and cut its creases without simulating; report any problem.
     Check(commands::check::Args),
+    /// Write a script's flat crease pattern as FOLD (nothing simulated).
+    Crease(commands::crease::Args),
     /// Read a FOLD crease pattern and report its mesh and creases.
     Inspect(commands::inspect::Args),
     /// Fold a script and write its final state (OBJ and FOLD).
@@ -77,6 +80,7 @@ where
     };
     let res = match &cli.command {
         Command::Check(a) => commands::check::run(a, out),
+        Command::Crease(a) => commands::crease::run(a, out),
         Command::Inspect(a) => commands::inspect::run(a, out),
         Command::Run(a) => commands::run::run(a, out),
         Command::Sheet(a) => commands::sheet::run(a, out),

@@ -1,6 +1,7 @@
 //! One module per command.
 
 pub mod check;
+pub mod crease;
 pub mod inspect;
 pub mod run;
 pub mod sheet;

@@ -1,0 +1,65 @@
+//! `shellfold crease SCRIPT --out FILE.fold`: the flat crease pattern of a script (every fold
+//! line cut into the sheet, nothing simulated), for other tools.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use fold_mesh::fold_format::{write_fold_file, ExportOptions};
+use shell_core::energy::AngleParam;
+use shell_core::script::{fold_lines, Step};
+use shell_core::Ramp;
+
+use crate::CliError;
+
+/// Arguments of `crease`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A fold script (.toml, or .json).
+    pub script: PathBuf,
+    /// Where to write the FOLD file.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Runs `crease`.
+///
+/// # Errors
+/// [`CliError`] (bad input) naming the file, line and step of the first problem, or the
+/// output path when it cannot be written.
+pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
+    let (name, script, mut sim) = super::load_script(&args.script)?;
+    let (w, h) = (script.paper.width, script.paper.height);
+    for (k, st) in script.steps.iter().enumerate() {
+        if let Step::Fold(f) = st {
+            let lines = fold_lines(f, w, h)
+                .map_err(|m| CliError::bad_input(format!("{name}: step {}: {m}", k + 1)))?;
+            let param = if f.tan {
+                AngleParam::Tan
+            } else {
+                AngleParam::Theta
+            };
+            sim.fold(&lines, f.duration, Ramp::Linear, param)
+                .map_err(|e| CliError::bad_input(format!("{name}: step {}: {e}", k + 1)))?;
+        }
+    }
+    let title = args
+        .script
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned());
+    let opts = ExportOptions {
+        title,
+        ..ExportOptions::default()
+    };
+    write_fold_file(&args.out, sim.mesh(), &opts)
+        .map_err(|e| CliError::bad_input(format!("{}: {e}", args.out.display())))?;
+    let m = sim.mesh();
+    let creases = m.edges().filter(|&e| m.edge_kind(e).is_crease()).count();
+    writeln!(
+        out,
+        "wrote {}: {} vertices, {} triangles, {creases} crease edges",
+        args.out.display(),
+        m.n_vertices(),
+        m.n_faces()
+    )
+    .map_err(|e| CliError::bad_input(format!("cannot write the report: {e}")))
+}
