@@ -22,7 +22,12 @@ pub struct Args {
 /// # Errors
 /// [`CliError`] (bad input) naming the file, line and step of the first problem.
 pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
-    let (name, script, mut sim) = super::load_script(&args.script)?;
+    let super::Loaded {
+        name,
+        text: _,
+        script,
+        mut sim,
+    } = super::load_script(&args.script)?;
     let (w, h) = (script.paper.width, script.paper.height);
     let mut folds = 0;
     for (k, st) in script.steps.iter().enumerate() {

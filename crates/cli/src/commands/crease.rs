@@ -27,7 +27,12 @@ pub struct Args {
 /// [`CliError`] (bad input) naming the file, line and step of the first problem, or the
 /// output path when it cannot be written.
 pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
-    let (name, script, mut sim) = super::load_script(&args.script)?;
+    let super::Loaded {
+        name,
+        text: _,
+        script,
+        mut sim,
+    } = super::load_script(&args.script)?;
     let (w, h) = (script.paper.width, script.paper.height);
     for (k, st) in script.steps.iter().enumerate() {
         if let Step::Fold(f) = st {

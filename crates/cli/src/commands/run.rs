@@ -32,7 +32,12 @@ pub struct Args {
 /// [`CliError`] with status 2 for a bad script (nothing is written), 1 when the simulation
 /// fails (the last good state is written, and the error names the step).
 pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
-    let (name, script, mut sim) = super::load_script(&args.script)?;
+    let super::Loaded {
+        name,
+        text,
+        script,
+        mut sim,
+    } = super::load_script(&args.script)?;
     let stem = args
         .script
         .file_stem()
@@ -45,7 +50,6 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
             args.fps
         )));
     }
-    let text = std::fs::read_to_string(&args.script).unwrap_or_default();
     let mcap_path = args.out.join(format!("{stem}.mcap"));
     let mut rec = Recorder::create(&mcap_path, &text).map_err(CliError::bad_input)?;
     let mut rec_err: Option<String> = None;
