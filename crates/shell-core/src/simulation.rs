@@ -440,8 +440,12 @@ impl Simulation {
         }
     }
 
+    /// The hinge of edge `e`: hinges come in edge order (`Mesh::hinges`), so a binary search.
     fn hinge_of_edge(&self, e: EdgeId) -> Option<usize> {
-        self.model.hinges().iter().position(|h| h.edge == e)
+        self.model
+            .hinges()
+            .binary_search_by_key(&e, |h| h.edge)
+            .ok()
     }
 
     fn model_rest_of_edge(&self, e: EdgeId) -> f64 {

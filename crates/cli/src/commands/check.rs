@@ -4,9 +4,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use shell_core::energy::AngleParam;
-use shell_core::script::Step;
-use shell_core::Ramp;
+use shell_core::script::{cut_all_folds, Step};
 
 use crate::CliError;
 
@@ -29,21 +27,8 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
         mut sim,
     } = super::load_script(&args.script)?;
     let (w, h) = (script.paper.width, script.paper.height);
-    let mut folds = 0;
-    for (k, st) in script.steps.iter().enumerate() {
-        if let Step::Fold(f) = st {
-            let creases = shell_core::script::fold_lines(f, w, h)
-                .map_err(|m| CliError::bad_input(format!("{name}: step {}: {m}", k + 1)))?;
-            let param = if f.tan {
-                AngleParam::Tan
-            } else {
-                AngleParam::Theta
-            };
-            sim.fold(&creases, f.duration, Ramp::Linear, param)
-                .map_err(|e| CliError::bad_input(format!("{name}: step {}: {e}", k + 1)))?;
-            folds += creases.len();
-        }
-    }
+    let folds = cut_all_folds(&script, &mut sim)
+        .map_err(|(k, e)| CliError::bad_input(format!("{name}: step {}: {e}", k + 1)))?;
     let m = sim.mesh();
     let crease_edges = m.edges().filter(|&e| m.edge_kind(e).is_crease()).count();
     writeln!(

@@ -5,9 +5,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use fold_mesh::fold_format::{write_fold_file, ExportOptions};
-use shell_core::energy::AngleParam;
-use shell_core::script::{fold_lines, Step};
-use shell_core::Ramp;
+use shell_core::script::cut_all_folds;
 
 use crate::CliError;
 
@@ -33,20 +31,8 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
         script,
         mut sim,
     } = super::load_script(&args.script)?;
-    let (w, h) = (script.paper.width, script.paper.height);
-    for (k, st) in script.steps.iter().enumerate() {
-        if let Step::Fold(f) = st {
-            let lines = fold_lines(f, w, h)
-                .map_err(|m| CliError::bad_input(format!("{name}: step {}: {m}", k + 1)))?;
-            let param = if f.tan {
-                AngleParam::Tan
-            } else {
-                AngleParam::Theta
-            };
-            sim.fold(&lines, f.duration, Ramp::Linear, param)
-                .map_err(|e| CliError::bad_input(format!("{name}: step {}: {e}", k + 1)))?;
-        }
-    }
+    cut_all_folds(&script, &mut sim)
+        .map_err(|(k, e)| CliError::bad_input(format!("{name}: step {}: {e}", k + 1)))?;
     let title = args
         .script
         .file_stem()

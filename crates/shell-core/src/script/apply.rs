@@ -68,17 +68,7 @@ pub fn apply(
         let fail = |e: SimError| (k, e);
         match st {
             Step::Fold(f) => {
-                let creases = fold_lines(f, w, h).map_err(|m| fail(SimError::Invalid(m)))?;
-                let ramp = match f.ramp {
-                    RampName::Linear => Ramp::Linear,
-                    RampName::Smoothstep => Ramp::Smoothstep,
-                };
-                let param = if f.tan {
-                    AngleParam::Tan
-                } else {
-                    AngleParam::Theta
-                };
-                sim.fold(&creases, f.duration, ramp, param).map_err(fail)?;
+                cut_fold(sim, f, w, h).map_err(fail)?;
                 on_event(sim, ScriptEvent::Surgery);
                 run_for(sim, dt, f.duration, false, &mut on_event).map_err(fail)?;
             }
@@ -90,6 +80,38 @@ pub fn apply(
         }
     }
     Ok(())
+}
+
+/// Cuts a fold step's creases and schedules their ramps (no time passes).
+fn cut_fold(sim: &mut Simulation, f: &FoldStep, w: f64, h: f64) -> Result<usize, SimError> {
+    let creases = fold_lines(f, w, h).map_err(SimError::Invalid)?;
+    let ramp = match f.ramp {
+        RampName::Linear => Ramp::Linear,
+        RampName::Smoothstep => Ramp::Smoothstep,
+    };
+    let param = if f.tan {
+        AngleParam::Tan
+    } else {
+        AngleParam::Theta
+    };
+    sim.fold(&creases, f.duration, ramp, param)?;
+    Ok(creases.len())
+}
+
+/// Cuts the creases of every fold step without simulating (`shellfold check` and
+/// `crease`); pins and settles are skipped. Returns the number of crease lines.
+///
+/// # Errors
+/// `(step index, error)` for the first fold that cannot be cut.
+pub fn cut_all_folds(script: &Script, sim: &mut Simulation) -> Result<usize, (usize, SimError)> {
+    let (w, h) = (script.paper.width, script.paper.height);
+    let mut n = 0;
+    for (k, st) in script.steps.iter().enumerate() {
+        if let Step::Fold(f) = st {
+            n += cut_fold(sim, f, w, h).map_err(|e| (k, e))?;
+        }
+    }
+    Ok(n)
 }
 
 /// The crease lines of a fold step on a `w × h` sheet, named points resolved.

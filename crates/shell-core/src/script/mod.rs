@@ -6,7 +6,7 @@ mod apply;
 mod parse;
 mod types;
 
-pub use apply::{apply, build, fold_lines, ScriptEvent};
+pub use apply::{apply, build, cut_all_folds, fold_lines, ScriptEvent};
 pub use parse::{parse_script, ScriptError};
 pub use types::{
     CreaseSpec, FoldStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RampName, RegionSpec,
