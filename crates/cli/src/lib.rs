@@ -8,6 +8,7 @@
 
 mod commands;
 pub mod export;
+pub mod interrupt;
 pub mod record;
 
 use std::ffi::OsString;
@@ -19,6 +20,8 @@ use clap::{Parser, Subcommand};
 pub const EXIT_BAD_INPUT: u8 = 2;
 /// Exit status when a simulation fails.
 pub const EXIT_FAILED: u8 = 1;
+/// Exit status after Ctrl-C (128 + SIGINT, as shells report it).
+pub const EXIT_INTERRUPTED: u8 = 130;
 
 /// Folds origami in a thin-shell simulation.
 #[derive(Parser, Debug)]
@@ -38,7 +41,7 @@ pub enum Command {
     Crease(commands::crease::Args),
     /// Read a FOLD crease pattern and report its mesh and creases.
     Inspect(commands::inspect::Args),
-    /// Fold a script and write its final state (OBJ and FOLD).
+    /// Fold scripts or FOLD patterns: MCAP recording, final state as OBJ and FOLD.
     Run(commands::run::Args),
     /// Write a triangulated rectangular sheet as a FOLD file.
     Sheet(commands::sheet::Args),
@@ -78,15 +81,15 @@ where
             return if e.use_stderr() { EXIT_BAD_INPUT } else { 0 };
         }
     };
-    let res = match &cli.command {
-        Command::Check(a) => commands::check::run(a, out),
-        Command::Crease(a) => commands::crease::run(a, out),
-        Command::Inspect(a) => commands::inspect::run(a, out),
-        Command::Run(a) => commands::run::run(a, out),
-        Command::Sheet(a) => commands::sheet::run(a, out),
+    let res: Result<u8, CliError> = match &cli.command {
+        Command::Check(a) => commands::check::run(a, out).map(|()| 0),
+        Command::Crease(a) => commands::crease::run(a, out).map(|()| 0),
+        Command::Inspect(a) => commands::inspect::run(a, out).map(|()| 0),
+        Command::Run(a) => commands::run::run(a, out, err),
+        Command::Sheet(a) => commands::sheet::run(a, out).map(|()| 0),
     };
     match res {
-        Ok(()) => 0,
+        Ok(code) => code,
         Err(e) => {
             let _ = writeln!(err, "error: {e}");
             e.status

@@ -376,6 +376,28 @@ impl Mesh {
         self.f_he.reserve(2 * vertices);
     }
 
+    /// Moves the whole sheet by `d` in material coordinates (a rigid motion of the flat
+    /// sheet: lengths, areas and orientation are kept).
+    pub fn translate(&mut self, d: P2) {
+        for p in &mut self.uv {
+            p[0] += d[0];
+            p[1] += d[1];
+        }
+    }
+
+    /// The lower-left and upper-right corners of the flat sheet's bounding box.
+    pub fn uv_bounds(&self) -> (P2, P2) {
+        let mut lo = [f64::INFINITY; 2];
+        let mut hi = [f64::NEG_INFINITY; 2];
+        for p in &self.uv {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+        (lo, hi)
+    }
+
     /// A fresh fold id, distinct from every id this mesh handed out or imported.
     pub fn new_fold_id(&mut self) -> FoldId {
         let id = FoldId(self.next_fold);

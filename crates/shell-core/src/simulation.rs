@@ -50,6 +50,9 @@ pub enum SimError {
     /// Stepping failed.
     #[error(transparent)]
     Step(#[from] StepError),
+    /// The caller asked to stop (e.g. Ctrl-C); the state is the last step's.
+    #[error("interrupted")]
+    Interrupted,
 }
 
 /// A ramp of one edge's rest angle (kept by edge so it survives surgery).
@@ -261,6 +264,60 @@ impl Simulation {
         }
         self.rebuild_schedule()?;
         Ok(ids)
+    }
+
+    /// Folds every crease already in the mesh (imported from a FOLD pattern, or cut by
+    /// earlier folds) to `fraction` of its assigned angle ([`fold_mesh::Crease::angle_deg`]),
+    /// together, over `duration` seconds starting now: Origami Simulator's "fold percent".
+    /// A fraction of 0 unfolds them. Returns how many crease edges were scheduled.
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] for a fraction outside [0, 1], a bad duration, or a tan-form
+    /// target at ±180°.
+    pub fn fold_pattern(
+        &mut self,
+        fraction: f64,
+        duration: f64,
+        ramp: Ramp,
+        param: AngleParam,
+    ) -> Result<usize, SimError> {
+        if !(0.0..=1.0).contains(&fraction) {
+            return Err(SimError::Invalid(format!(
+                "fold fraction {fraction} is outside [0, 1]"
+            )));
+        }
+        if !(duration >= 0.0 && duration.is_finite()) {
+            return Err(SimError::Invalid(format!(
+                "fold duration {duration} s must be finite and ≥ 0"
+            )));
+        }
+        let now = self.state.t;
+        let mut targets = Vec::new();
+        for (i, h) in self.model.hinges().iter().enumerate() {
+            if let Some(c) = h.kind.crease() {
+                let deg = c.angle_deg * fraction;
+                if param == AngleParam::Tan && deg.abs() >= 180.0 {
+                    return Err(SimError::Invalid(format!(
+                        "edge {}: the 2 tan(θ/2) form cannot fold to ±180° (use a fold fraction below 1)",
+                        h.edge
+                    )));
+                }
+                targets.push((i, h.edge, deg.to_radians()));
+            }
+        }
+        for &(i, e, to) in &targets {
+            self.ramps.push(EdgeRamp {
+                edge: e,
+                from: self.model.rest_angles()[i],
+                to,
+                start: now,
+                duration,
+                ramp,
+            });
+            self.model.set_angle_param(i, param)?;
+        }
+        self.rebuild_schedule()?;
+        Ok(targets.len())
     }
 
     /// Cuts one crease and carries everything across; returns the chain of edges.

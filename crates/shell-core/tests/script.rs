@@ -36,9 +36,15 @@ fn a_script_folds_a_sheet_in_half() {
     let mut steps = 0;
     let mut surgeries = 0;
     apply(&script, &mut sim, |_, e| match e {
-        ScriptEvent::Stepped(_) => steps += 1,
-        ScriptEvent::Surgery => surgeries += 1,
-        ScriptEvent::Begin(_) => {}
+        ScriptEvent::Stepped(_) => {
+            steps += 1;
+            std::ops::ControlFlow::Continue(())
+        }
+        ScriptEvent::Surgery => {
+            surgeries += 1;
+            std::ops::ControlFlow::Continue(())
+        }
+        ScriptEvent::Begin(_) => std::ops::ControlFlow::Continue(()),
     })
     .unwrap();
     assert_eq!(surgeries, 1);

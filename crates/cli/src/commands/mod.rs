@@ -1,14 +1,16 @@
 //! One module per command.
 
+mod batch;
 pub mod check;
 pub mod crease;
 pub mod inspect;
+mod job;
 pub mod run;
 pub mod sheet;
 
 use std::path::Path;
 
-use shell_core::script::{build, parse_script, Script};
+use shell_core::script::{build, parse_script, pattern_script, PatternRun, Script};
 use shell_core::Simulation;
 
 use crate::CliError;
@@ -27,9 +29,32 @@ pub(crate) struct Loaded {
 
 /// Reads, checks and builds a script.
 pub(crate) fn load_script(path: &Path) -> Result<Loaded, CliError> {
+    load_input(path, None)
+}
+
+/// True for a FOLD crease pattern (by extension).
+pub(crate) fn is_pattern(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("fold"))
+}
+
+/// Reads, checks and builds a script, or a FOLD crease pattern folded as `pattern` says
+/// (the default [`PatternRun`] when `None`).
+pub(crate) fn load_input(path: &Path, pattern: Option<&PatternRun>) -> Result<Loaded, CliError> {
     let name = path.display().to_string();
     let text =
         std::fs::read_to_string(path).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
+    if is_pattern(path) {
+        let run = pattern.cloned().unwrap_or_default();
+        let (script, sim) =
+            pattern_script(&text, &name, &run).map_err(|e| CliError::bad_input(e.to_string()))?;
+        return Ok(Loaded {
+            name,
+            text,
+            script,
+            sim,
+        });
+    }
     let script = parse_script(&text, &name).map_err(|e| CliError::bad_input(e.to_string()))?;
     let sim = build(&script).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
     Ok(Loaded {

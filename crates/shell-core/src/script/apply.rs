@@ -1,6 +1,8 @@
 //! Building a simulation from a script and running its steps: a loop over
 //! [`crate::Simulation`] calls, shared by the CLI and the Python package.
 
+use std::ops::ControlFlow;
+
 use fold_mesh::{Mesh, Resolution};
 
 use super::parse::{fold_creases, material, resolve};
@@ -36,6 +38,12 @@ pub fn build(script: &Script) -> Result<Simulation, SimError> {
     };
     let mesh =
         Mesh::rectangle(p.width, p.height, res).map_err(|e| SimError::Invalid(e.to_string()))?;
+    simulation_of(mesh, script)
+}
+
+/// A simulation of `mesh` with the material, gravity and solver of `script`.
+pub(crate) fn simulation_of(mesh: Mesh, script: &Script) -> Result<Simulation, SimError> {
+    let p = &script.paper;
     let mat = material(&p.material).map_err(SimError::Invalid)?;
     let opts = ModelOptions {
         gravity: p.gravity.then(|| Vec3::new(0.0, 0.0, -9.81)),
@@ -50,51 +58,72 @@ pub fn build(script: &Script) -> Result<Simulation, SimError> {
 }
 
 /// Runs every step of `script` on `sim` at the script's dt, calling `on_event` with the
-/// simulation after each event. A fold steps through its duration; a settle steps until
-/// equilibrium or its duration.
+/// simulation after each event; `on_event` returning [`ControlFlow::Break`] stops the run
+/// (Ctrl-C) with [`SimError::Interrupted`]. A fold steps through its duration; a settle
+/// steps until equilibrium or its duration.
 ///
 /// # Errors
-/// `(step index, error)` for the first step that fails; the simulation keeps the last good
-/// state (so output written so far stays valid).
+/// `(step index, error)` for the first step that fails or is interrupted; the simulation
+/// keeps the last good state (so output written so far stays valid).
 pub fn apply(
     script: &Script,
     sim: &mut Simulation,
-    mut on_event: impl FnMut(&Simulation, ScriptEvent),
+    mut on_event: impl FnMut(&Simulation, ScriptEvent) -> ControlFlow<()>,
 ) -> Result<(), (usize, SimError)> {
     let (w, h) = (script.paper.width, script.paper.height);
     let dt = script.solver.dt;
     for (k, st) in script.steps.iter().enumerate() {
-        on_event(sim, ScriptEvent::Begin(k));
         let fail = |e: SimError| (k, e);
+        let mut event = |sim: &Simulation, e: ScriptEvent| match on_event(sim, e) {
+            ControlFlow::Continue(()) => Ok(()),
+            ControlFlow::Break(()) => Err(SimError::Interrupted),
+        };
+        event(sim, ScriptEvent::Begin(k)).map_err(fail)?;
         match st {
             Step::Fold(f) => {
                 cut_fold(sim, f, w, h).map_err(fail)?;
-                on_event(sim, ScriptEvent::Surgery);
-                run_for(sim, dt, f.duration, false, &mut on_event).map_err(fail)?;
+                event(sim, ScriptEvent::Surgery).map_err(fail)?;
+                run_for(sim, dt, f.duration, false, &mut event).map_err(fail)?;
+            }
+            Step::FoldAll(f) => {
+                sim.fold_pattern(
+                    f.percent / 100.0,
+                    f.duration,
+                    ramp_of(f.ramp),
+                    param_of(f.tan),
+                )
+                .map_err(fail)?;
+                run_for(sim, dt, f.duration, false, &mut event).map_err(fail)?;
             }
             Step::Pin(p) => pin(sim, p, w, h, true).map_err(fail)?,
             Step::Unpin(p) => pin(sim, p, w, h, false).map_err(fail)?,
             Step::Settle(s) => {
-                run_for(sim, dt, s.duration, s.until_rest, &mut on_event).map_err(fail)?;
+                run_for(sim, dt, s.duration, s.until_rest, &mut event).map_err(fail)?;
             }
         }
     }
     Ok(())
 }
 
-/// Cuts a fold step's creases and schedules their ramps (no time passes).
-fn cut_fold(sim: &mut Simulation, f: &FoldStep, w: f64, h: f64) -> Result<usize, SimError> {
-    let creases = fold_lines(f, w, h).map_err(SimError::Invalid)?;
-    let ramp = match f.ramp {
+fn ramp_of(r: RampName) -> Ramp {
+    match r {
         RampName::Linear => Ramp::Linear,
         RampName::Smoothstep => Ramp::Smoothstep,
-    };
-    let param = if f.tan {
+    }
+}
+
+fn param_of(tan: bool) -> AngleParam {
+    if tan {
         AngleParam::Tan
     } else {
         AngleParam::Theta
-    };
-    sim.fold(&creases, f.duration, ramp, param)?;
+    }
+}
+
+/// Cuts a fold step's creases and schedules their ramps (no time passes).
+fn cut_fold(sim: &mut Simulation, f: &FoldStep, w: f64, h: f64) -> Result<usize, SimError> {
+    let creases = fold_lines(f, w, h).map_err(SimError::Invalid)?;
+    sim.fold(&creases, f.duration, ramp_of(f.ramp), param_of(f.tan))?;
     Ok(creases.len())
 }
 
@@ -137,13 +166,13 @@ fn run_for(
     dt: f64,
     duration: f64,
     until_rest: bool,
-    on_event: &mut impl FnMut(&Simulation, ScriptEvent),
+    on_event: &mut impl FnMut(&Simulation, ScriptEvent) -> Result<(), SimError>,
 ) -> Result<(), SimError> {
     let mut left = duration;
     while left > 1e-12 * dt.max(duration) {
         let h = dt.min(left);
         let d = sim.step(h)?;
-        on_event(sim, ScriptEvent::Stepped(&d));
+        on_event(sim, ScriptEvent::Stepped(&d))?;
         left -= h;
         if until_rest && sim.is_settled(&d) {
             break;

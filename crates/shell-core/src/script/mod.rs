@@ -4,11 +4,13 @@
 
 mod apply;
 mod parse;
+mod pattern;
 mod types;
 
 pub use apply::{apply, build, cut_all_folds, fold_lines, ScriptEvent};
 pub use parse::{parse_script, ScriptError};
+pub use pattern::{pattern_script, PatternRun};
 pub use types::{
-    CreaseSpec, FoldStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RampName, RegionSpec,
+    CreaseSpec, FoldAllStep, FoldStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RampName, RegionSpec,
     Script, SegmentSpec, SettleStep, SolverSpec, Step,
 };

@@ -137,6 +137,32 @@ pub enum Step {
     Unpin(PinSpec),
     /// Run until equilibrium, or for a fixed duration.
     Settle(SettleStep),
+    /// Fold every crease already in the sheet to a percentage of its assigned angle.
+    FoldAll(FoldAllStep),
+}
+
+/// `op = "fold-all"`: every crease of the sheet (cut by earlier folds, or imported from a
+/// FOLD pattern) ramps together to `percent` of its assigned angle — Origami Simulator's
+/// fold percent; 0 unfolds.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FoldAllStep {
+    /// Percentage of each crease's assigned angle, 0–100. Default 100.
+    #[serde(default = "default_percent")]
+    pub percent: f64,
+    /// Seconds over which the rest angles ramp. Default 1.
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// "linear" (default) or "smoothstep".
+    #[serde(default)]
+    pub ramp: RampName,
+    /// Use 2 tan(θ/2) (stiffer near 180°; needs percent < 100 for ±180° creases).
+    #[serde(default)]
+    pub tan: bool,
+}
+
+fn default_percent() -> f64 {
+    100.0
 }
 
 /// `op = "fold"`: one crease (`from`, `to`, `angle`) or several (`creases`) folding together.
