@@ -281,3 +281,261 @@ fn crease_writes_the_flat_pattern_of_a_script() {
         }
     }
 }
+
+/// A fresh temporary directory for one test.
+fn temp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("shellfold-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+const PAPER: &str = "[paper]\nwidth = 0.1\nheight = 0.1\nmesh = \"minimal\"\n";
+
+#[test]
+fn every_script_error_names_its_place_exits_2_and_writes_nothing() {
+    let dir = temp("errors");
+    // (file, text, what the message must contain)
+    let cases: &[(&str, String, &[&str])] = &[
+        (
+            "outside.toml",
+            format!("{PAPER}\n[[step]]\nop = \"fold\"\nfrom = [0, 0]\nto = [0.2, 0.1]\nangle = 90\n"),
+            &["outside.toml:6:", "step 1", "(0.2, 0.1)", "outside"],
+        ),
+        (
+            "zero.toml",
+            format!("{PAPER}\n[[step]]\nop = \"fold\"\nfrom = [0.05, 0.05]\nto = [0.05, 0.05]\nangle = 90\n"),
+            &["zero.toml:6:", "step 1", "zero length"],
+        ),
+        (
+            "angle.toml",
+            format!("{PAPER}\n[[step]]\nop = \"pin\"\nat = [\"center\"]\n\n[[step]]\nop = \"fold\"\nfrom = \"left-mid\"\nto = \"right-mid\"\nangle = 190\n"),
+            &["angle.toml:10:", "step 2", "190"],
+        ),
+        (
+            "preset.toml",
+            "[paper]\nwidth = 0.1\nheight = 0.1\nmaterial = \"tissue\"\n".to_string(),
+            &["preset.toml:1:", "tissue"],
+        ),
+        (
+            "op.toml",
+            format!("{PAPER}\n[[step]]\nop = \"crumple\"\n"),
+            &["op.toml:7:", "crumple"],
+        ),
+        (
+            "key.toml",
+            format!("{PAPER}colour = \"red\"\n"),
+            &["key.toml:5:", "colour"],
+        ),
+        (
+            "syntax.json",
+            "{ \"paper\": { \"width\": 0.1, \"height\": 0.1 }, \"step\": [ { \"op\": \"fold\" ] }"
+                .to_string(),
+            &["syntax.json:1:"],
+        ),
+    ];
+    for (file, text, needles) in cases {
+        let path = dir.join(file);
+        std::fs::write(&path, text).unwrap();
+        let out = dir.join(format!("out-{file}"));
+        let (code, _, err) = run(&[
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT, "{file}: {err}");
+        for n in *needles {
+            assert!(err.contains(n), "{file}: {n:?} not in {err:?}");
+        }
+        assert!(!out.exists(), "{file}: wrote {}", out.display());
+    }
+}
+
+#[test]
+fn a_batch_runs_every_script_reports_each_and_one_failure_does_not_stop_the_others() {
+    let dir = temp("batch");
+    let inputs = dir.join("in");
+    std::fs::create_dir_all(&inputs).unwrap();
+    let ok = |angle: i32| {
+        format!("{PAPER}\n[solver]\nintegrator = \"quasi-static\"\ndt = 0.25\n\n[[step]]\nop = \"pin\"\nat = [\"bottom-left\", \"bottom-right\"]\n\n[[step]]\nop = \"fold\"\nfrom = \"left-mid\"\nto = \"right-mid\"\nangle = {angle}\nduration = 0.5\n")
+    };
+    std::fs::write(inputs.join("a.toml"), ok(60)).unwrap();
+    std::fs::write(inputs.join("b.toml"), ok(-60)).unwrap();
+    std::fs::write(
+        inputs.join("c.toml"),
+        format!("{PAPER}\n[[step]]\nop = \"fold\"\nfrom = [0, 0]\nto = [0.5, 0]\nangle = 10\n"),
+    )
+    .unwrap();
+    std::fs::write(inputs.join("notes.txt"), "not a script").unwrap();
+    let out = dir.join("out");
+    let (code, stdout, err) = run(&[
+        "run",
+        inputs.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT, "{err}");
+    assert!(err.contains("c.toml:6: step 1"), "{err}");
+    for stem in ["a", "b"] {
+        for ext in ["mcap", "obj", "fold"] {
+            assert!(out.join(format!("{stem}.{ext}")).is_file(), "{stem}.{ext}");
+        }
+    }
+    assert!(!out.join("c.mcap").exists());
+    // The summary table: a row per script with status, wall time, steps and energy.
+    let table: Vec<&str> = stdout
+        .lines()
+        .skip_while(|l| !l.starts_with("script"))
+        .collect();
+    assert!(
+        table[0].contains("status") && table[0].contains("energy"),
+        "{stdout}"
+    );
+    assert!(
+        table
+            .iter()
+            .any(|l| l.contains("a.toml") && l.contains(" ok ")),
+        "{stdout}"
+    );
+    assert!(
+        table
+            .iter()
+            .any(|l| l.contains("c.toml") && l.contains("bad input")),
+        "{stdout}"
+    );
+    assert!(stdout.contains("2 of 3 succeeded"), "{stdout}");
+    // A batch gives the same files as running each alone.
+    let alone = dir.join("alone");
+    let (code, _, err) = run(&[
+        "run",
+        inputs.join("a.toml").to_str().unwrap(),
+        "--out",
+        alone.to_str().unwrap(),
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        std::fs::read(alone.join("a.mcap")).unwrap(),
+        std::fs::read(out.join("a.mcap")).unwrap()
+    );
+    // Two inputs that would write the same outputs are refused before anything runs.
+    let other = dir.join("other");
+    std::fs::create_dir_all(&other).unwrap();
+    std::fs::write(other.join("a.toml"), ok(30)).unwrap();
+    let (code, _, err) = run(&[
+        "run",
+        inputs.join("a.toml").to_str().unwrap(),
+        other.join("a.toml").to_str().unwrap(),
+        "--out",
+        dir.join("clash").to_str().unwrap(),
+    ]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT);
+    assert!(err.contains("same output files"), "{err}");
+    assert!(!dir.join("clash").exists());
+}
+
+#[test]
+fn a_fold_pattern_runs_with_all_creases_together_at_the_fold_percent() {
+    let bird = patterns().join("bird-base.fold");
+    let dir = temp("pattern");
+    let (code, out, err) = run(&[
+        "run",
+        bird.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--fold-percent",
+        "25",
+        "--size",
+        "0.1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("bird-base.fold: ok"), "{out}");
+    let text = std::fs::read_to_string(dir.join("bird-base.fold")).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let measured = doc["file_frames"][0]["edges_foldAngle"].as_array().unwrap();
+    let target = doc["edges_foldAngle"].as_array().unwrap();
+    let kind = doc["edges_assignment"].as_array().unwrap();
+    // The sheet is 0.1 m on its longer side, from the origin.
+    let xs: Vec<f64> = doc["vertices_coords"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p[0].as_f64().unwrap())
+        .collect();
+    let (lo, hi) = xs
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+    assert!(
+        lo.abs() < 1e-9 && (hi - 0.1).abs() < 1e-9,
+        "x from {lo} to {hi}"
+    );
+    // The bird base is not rigidly foldable, so at 25 % the creases share the fold
+    // unevenly; each still folds the way its assignment says.
+    let mut n = 0;
+    for i in 0..kind.len() {
+        if kind[i] == "M" || kind[i] == "V" {
+            let (a, t) = (measured[i].as_f64().unwrap(), target[i].as_f64().unwrap());
+            assert!(
+                a * t > 0.0 && a.abs() < 0.5 * t.abs(),
+                "edge {i}: {a}° for {t}°"
+            );
+            n += 1;
+        }
+    }
+    assert!(n >= 12, "{n} creases");
+    // A single crease (no vertex to share it with) goes exactly to the percentage, and a
+    // pattern in centimetres keeps its size.
+    let one = dir.join("one-crease.fold");
+    std::fs::write(
+        &one,
+        r#"{"file_spec": 1.1, "frame_unit": "cm",
+            "vertices_coords": [[0,0],[5,0],[10,0],[10,10],[5,10],[0,10]],
+            "edges_vertices": [[0,1],[1,2],[2,3],[3,4],[4,5],[5,0],[1,4],[0,4],[1,3]],
+            "edges_assignment": ["B","B","B","B","B","B","V","F","F"],
+            "faces_vertices": [[0,1,4],[0,4,5],[1,2,3],[1,3,4]]}"#,
+    )
+    .unwrap();
+    let (code, _, err) = run(&[
+        "run",
+        one.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--fold-percent",
+        "50",
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(dir.join("one-crease.fold")).unwrap();
+    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let measured = doc["file_frames"][0]["edges_foldAngle"].as_array().unwrap();
+    let kind = doc["edges_assignment"].as_array().unwrap();
+    let v: Vec<f64> = (0..kind.len())
+        .filter(|&i| kind[i] == "V")
+        .map(|i| measured[i].as_f64().unwrap())
+        .collect();
+    assert_eq!(v.len(), 1);
+    assert!((v[0] - 90.0).abs() < 0.05, "{v:?}");
+    let x_max = doc["vertices_coords"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p[0].as_f64().unwrap())
+        .fold(0.0, f64::max);
+    assert!((x_max - 0.1).abs() < 1e-12, "{x_max}");
+    let (code, _, err) = run(&[
+        "run",
+        bird.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--fold-percent",
+        "120",
+    ]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT);
+    assert!(
+        err.contains("bird-base.fold") && err.contains("120"),
+        "{err}"
+    );
+}

@@ -142,7 +142,12 @@ pub(crate) fn run_all(
 }
 
 /// A finished job's lines: the error on `err`; unless `quiet`, what was written on `out`.
-fn report(o: &Outcome, quiet: bool, out: &mut dyn Write, err: &mut dyn Write) -> std::io::Result<()> {
+fn report(
+    o: &Outcome,
+    quiet: bool,
+    out: &mut dyn Write,
+    err: &mut dyn Write,
+) -> std::io::Result<()> {
     if let Some(e) = &o.error {
         writeln!(err, "error: {e}")?;
     }

@@ -220,7 +220,8 @@ pub(crate) fn run_job(
     // Whatever happened, the last good state is written.
     let obj = opts.out.join(format!("{stem}.obj"));
     let fold = opts.out.join(format!("{stem}.fold"));
-    let written = export::write_obj(&sim, &obj).and_then(|()| export::write_fold(&sim, &stem, &fold));
+    let written =
+        export::write_obj(&sim, &obj).and_then(|()| export::write_fold(&sim, &stem, &fold));
     outcome.wall = t0.elapsed().as_secs_f64();
     if let Some(e) = rec_err {
         outcome.status = Status::Failed;
@@ -245,7 +246,11 @@ pub(crate) fn run_job(
             "{name}: step {}: {e} at t = {:.4} s (the state {} is in {})",
             k + 1,
             sim.state().t,
-            if interrupted { "so far" } else { "before the failure" },
+            if interrupted {
+                "so far"
+            } else {
+                "before the failure"
+            },
             obj.display()
         ));
     }

@@ -11,6 +11,6 @@ pub use apply::{apply, build, cut_all_folds, fold_lines, ScriptEvent};
 pub use parse::{parse_script, ScriptError};
 pub use pattern::{pattern_script, PatternRun};
 pub use types::{
-    CreaseSpec, FoldAllStep, FoldStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RampName, RegionSpec,
-    Script, SegmentSpec, SettleStep, SolverSpec, Step,
+    CreaseSpec, FoldAllStep, FoldStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RampName,
+    RegionSpec, Script, SegmentSpec, SettleStep, SolverSpec, Step,
 };

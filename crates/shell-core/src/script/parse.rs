@@ -222,7 +222,10 @@ fn check_step(st: &Step, w: f64, h: f64) -> Result<(), String> {
         Step::Pin(p) | Step::Unpin(p) => check_pin(p, w, h)?,
         Step::FoldAll(f) => {
             if !(f.percent.is_finite() && (0.0..=100.0).contains(&f.percent)) {
-                return Err(format!("fold-all percent {} is outside [0, 100]", f.percent));
+                return Err(format!(
+                    "fold-all percent {} is outside [0, 100]",
+                    f.percent
+                ));
             }
             if !(f.duration.is_finite() && f.duration >= 0.0) {
                 return Err(format!("fold-all duration {} s must be ≥ 0", f.duration));

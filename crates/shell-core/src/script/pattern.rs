@@ -5,8 +5,7 @@ use fold_mesh::fold_format::{read_fold_with, ImportOptions};
 
 use super::apply::simulation_of;
 use super::types::{
-    FoldAllStep, MaterialSpec, MeshSpec, PaperSpec, RampName, Script, SettleStep, SolverSpec,
-    Step,
+    FoldAllStep, MaterialSpec, MeshSpec, PaperSpec, RampName, Script, SettleStep, SolverSpec, Step,
 };
 use super::ScriptError;
 use crate::Simulation;
@@ -81,7 +80,11 @@ pub fn pattern_script(
             return Err(err(format!("sheet size {s} m must be positive")));
         }
     }
-    if !(run.duration.is_finite() && run.duration >= 0.0 && run.settle.is_finite() && run.settle > 0.0) {
+    if !(run.duration.is_finite()
+        && run.duration >= 0.0
+        && run.settle.is_finite()
+        && run.settle > 0.0)
+    {
         return Err(err(format!(
             "fold duration {} s must be ≥ 0 and settle {} s positive",
             run.duration, run.settle
@@ -99,7 +102,9 @@ pub fn pattern_script(
         scale: size / longest,
         ..ImportOptions::default()
     };
-    let mut mesh = read_fold_with(text, &opts).map_err(|e| err(e.to_string()))?.mesh;
+    let mut mesh = read_fold_with(text, &opts)
+        .map_err(|e| err(e.to_string()))?
+        .mesh;
     let (lo, hi) = mesh.uv_bounds();
     mesh.translate([-lo[0], -lo[1]]);
     let script = Script {
