@@ -9,6 +9,7 @@
 mod commands;
 pub mod export;
 pub mod record;
+pub mod render;
 
 use std::ffi::OsString;
 use std::io::Write;

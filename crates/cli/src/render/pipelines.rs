@@ -1,0 +1,125 @@
+//! The two render pipelines (paper and lines) and their shared bind group layout.
+
+use std::mem::size_of;
+
+use super::geometry::{LineVertex, MeshVertex};
+
+/// Colour format of the frame: plain unorm, so the bytes read back are the colours given.
+pub(crate) const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// Depth format of the frame.
+pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+pub(crate) struct Pipelines {
+    pub layout: wgpu::BindGroupLayout,
+    pub mesh: wgpu::RenderPipeline,
+    pub lines: wgpu::RenderPipeline,
+}
+
+impl Pipelines {
+    /// Pipelines drawing into `samples`-per-pixel targets.
+    pub(crate) fn new(device: &wgpu::Device, samples: u32) -> Pipelines {
+        let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("shellfold render"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("uniforms"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("shellfold render"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let mesh_attrs = wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3];
+        let line_attrs = wgpu::vertex_attr_array![
+            0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x4, 4 => Float32x2
+        ];
+        let pipeline = |label: &str,
+                        vs: &str,
+                        fs: &str,
+                        stride: usize,
+                        attrs: &[wgpu::VertexAttribute],
+                        depth_write: bool,
+                        blend: Option<wgpu::BlendState>| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &shader,
+                    entry_point: Some(vs),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    buffers: &[Some(wgpu::VertexBufferLayout {
+                        array_stride: stride as wgpu::BufferAddress,
+                        step_mode: wgpu::VertexStepMode::Vertex,
+                        attributes: attrs,
+                    })],
+                },
+                // Both sides of the paper are drawn: no culling.
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    front_face: wgpu::FrontFace::Ccw,
+                    cull_mode: None,
+                    ..wgpu::PrimitiveState::default()
+                },
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(depth_write),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: wgpu::StencilState::default(),
+                    bias: wgpu::DepthBiasState::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: samples,
+                    mask: !0,
+                    alpha_to_coverage_enabled: false,
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &shader,
+                    entry_point: Some(fs),
+                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: COLOR_FORMAT,
+                        blend,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let mesh = pipeline(
+            "paper",
+            "vs_mesh",
+            "fs_mesh",
+            size_of::<MeshVertex>(),
+            &mesh_attrs,
+            true,
+            None,
+        );
+        // Lines do not write depth: a translucent outline must not hide the line beside it.
+        let lines = pipeline(
+            "lines",
+            "vs_line",
+            "fs_line",
+            size_of::<LineVertex>(),
+            &line_attrs,
+            false,
+            Some(wgpu::BlendState::ALPHA_BLENDING),
+        );
+        Pipelines {
+            layout,
+            mesh,
+            lines,
+        }
+    }
+}
