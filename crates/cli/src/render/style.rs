@@ -49,8 +49,8 @@ impl Default for Style {
             outline: true,
             crease_width: 2.0,
             outline_width: 1.5,
-            ambient: 0.4,
-            diffuse: 0.6,
+            ambient: 0.45,
+            diffuse: 0.55,
         }
     }
 }
