@@ -10,6 +10,7 @@ mod commands;
 pub mod export;
 pub mod interrupt;
 pub mod record;
+pub mod render;
 
 use std::ffi::OsString;
 use std::io::Write;
