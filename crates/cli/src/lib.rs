@@ -9,6 +9,7 @@
 mod commands;
 pub mod export;
 pub mod interrupt;
+pub mod picture;
 pub mod record;
 pub mod render;
 
@@ -23,6 +24,9 @@ pub const EXIT_BAD_INPUT: u8 = 2;
 pub const EXIT_FAILED: u8 = 1;
 /// Exit status after Ctrl-C (128 + SIGINT, as shells report it).
 pub const EXIT_INTERRUPTED: u8 = 130;
+/// Exit status of a run that wrote everything but its images (no graphics adapter: install
+/// `mesa-vulkan-drivers` for software rendering).
+pub const EXIT_NO_IMAGES: u8 = 3;
 
 /// Folds origami in a thin-shell simulation.
 #[derive(Parser, Debug)]

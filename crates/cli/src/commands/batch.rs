@@ -195,7 +195,7 @@ pub(crate) fn summary(outcomes: &[Outcome], out: &mut dyn Write) -> std::io::Res
     }
     let failed = outcomes
         .iter()
-        .filter(|o| o.status != super::job::Status::Done)
+        .filter(|o| !matches!(o.status, super::job::Status::Done))
         .count();
     writeln!(
         out,

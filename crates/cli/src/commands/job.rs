@@ -9,8 +9,9 @@ use indicatif::ProgressBar;
 use shell_core::script::{apply, PatternRun, ScriptEvent, Step};
 use shell_core::SimError;
 
+use super::images::{ImageOptions, Imager};
 use crate::record::Recorder;
-use crate::{export, interrupt, EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED};
+use crate::{export, interrupt, EXIT_BAD_INPUT, EXIT_FAILED, EXIT_INTERRUPTED, EXIT_NO_IMAGES};
 
 /// What every job of a run shares.
 pub(crate) struct JobOptions {
@@ -22,6 +23,8 @@ pub(crate) struct JobOptions {
     pub pattern: PatternRun,
     /// Report each step as it begins.
     pub verbose: bool,
+    /// Which images to write.
+    pub images: ImageOptions,
 }
 
 /// How a job ended.
@@ -29,6 +32,8 @@ pub(crate) struct JobOptions {
 pub(crate) enum Status {
     /// Folded; every output written.
     Done,
+    /// Folded and written, but the images could not be rendered (no graphics adapter).
+    NoImages,
     /// The input was bad; nothing written.
     BadInput,
     /// The simulation failed; the last good state written.
@@ -42,6 +47,7 @@ impl Status {
     pub fn word(self) -> &'static str {
         match self {
             Status::Done => "ok",
+            Status::NoImages => "no images",
             Status::BadInput => "bad input",
             Status::Failed => "failed",
             Status::Interrupted => "interrupted",
@@ -52,6 +58,7 @@ impl Status {
     pub fn exit_code(self) -> u8 {
         match self {
             Status::Done => 0,
+            Status::NoImages => EXIT_NO_IMAGES,
             Status::BadInput => EXIT_BAD_INPUT,
             Status::Failed => EXIT_FAILED,
             Status::Interrupted => EXIT_INTERRUPTED,
@@ -164,6 +171,8 @@ pub(crate) fn run_job(
     };
     keep(rec.topology(&sim, 0));
     keep(rec.frame(&sim, None));
+    let mut imager = Imager::new(opts.images, &script.view, &opts.out, &stem, planned);
+    imager.observe(&sim);
     let period = 1.0 / opts.fps;
     let mut next_frame = period;
     let mut vertices = sim.mesh().n_vertices();
@@ -181,6 +190,7 @@ pub(crate) fn run_job(
                     }
                 }
                 bar.set_position((t * 1000.0).round() as u64);
+                imager.observe(s);
             }
             ScriptEvent::Surgery => {
                 keep(rec.topology(s, vertices));
@@ -235,6 +245,13 @@ pub(crate) fn run_job(
     }
     outcome.written.push(obj.clone());
     outcome.written.push(fold);
+    let (images, render_error) = imager.finish(&sim);
+    outcome.written.extend(images);
+    outcome.wall = t0.elapsed().as_secs_f64();
+    if let Some(e) = render_error {
+        outcome.status = Status::NoImages;
+        outcome.error = Some(format!("{name}: cannot render images: {e}"));
+    }
     if let Err((k, e)) = result {
         let interrupted = matches!(e, SimError::Interrupted);
         outcome.status = if interrupted {

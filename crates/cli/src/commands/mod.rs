@@ -3,6 +3,7 @@
 mod batch;
 pub mod check;
 pub mod crease;
+mod images;
 pub mod inspect;
 mod job;
 pub mod run;

@@ -1,7 +1,7 @@
 //! `shellfold run INPUT… --out DIR`: fold scripts (or FOLD crease patterns), record each to
 //! `DIR/<name>.mcap` and write its final state as `DIR/<name>.obj` and `DIR/<name>.fold`.
 //! Several inputs (or a directory of them) run in parallel with a summary table at the end.
-//! (PNG images come with the renderer.)
+//! Images: `DIR/<name>.png`, with `--frames N` stills and with `--animation` a GIF.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -9,6 +9,7 @@ use std::path::PathBuf;
 use shell_core::script::PatternRun;
 
 use super::batch::{expand, run_all, summary};
+use super::images::ImageOptions;
 use super::job::{JobOptions, Status};
 use crate::CliError;
 
@@ -43,11 +44,22 @@ pub struct Args {
     /// FOLD inputs: seconds over which the creases fold (then the sheet settles).
     #[arg(long, default_value_t = 2.0)]
     pub fold_duration: f64,
+    /// Do not render `DIR/<name>.png` of the final state.
+    #[arg(long)]
+    pub no_png: bool,
+    /// Also render N stills spread evenly over the run: `DIR/<name>-frame-000.png`, ….
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub frames: usize,
+    /// Also write `DIR/<name>.gif`, an animation of the whole fold (10 frames per simulated
+    /// second, 384×384).
+    #[arg(long)]
+    pub animation: bool,
 }
 
 /// Runs `run` and returns the exit status: 0 when every input folded;
 /// [`crate::EXIT_INTERRUPTED`] after Ctrl-C, else [`crate::EXIT_FAILED`] when a simulation
-/// failed, else [`crate::EXIT_BAD_INPUT`] when an input was bad. Each input's error goes to
+/// failed, else [`crate::EXIT_BAD_INPUT`] when an input was bad, else
+/// [`crate::EXIT_NO_IMAGES`] when everything but the images was written. Each input's error goes to
 /// `err` as it happens, naming the file (and line and step); the others run on.
 ///
 /// # Errors
@@ -74,6 +86,11 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, 
             ..PatternRun::default()
         },
         verbose: args.verbose,
+        images: ImageOptions {
+            png: !args.no_png,
+            frames: args.frames,
+            animation: args.animation,
+        },
     };
     let jobs = args.jobs.unwrap_or_else(|| {
         std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
@@ -83,9 +100,14 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, 
         summary(&outcomes, out)
             .map_err(|e| CliError::bad_input(format!("cannot write the report: {e}")))?;
     }
-    let worst = [Status::Interrupted, Status::Failed, Status::BadInput]
-        .into_iter()
-        .find(|s| outcomes.iter().any(|o| o.status == *s))
-        .unwrap_or(Status::Done);
+    let worst = [
+        Status::Interrupted,
+        Status::Failed,
+        Status::BadInput,
+        Status::NoImages,
+    ]
+    .into_iter()
+    .find(|s| outcomes.iter().any(|o| o.status == *s))
+    .unwrap_or(Status::Done);
     Ok(worst.exit_code())
 }

@@ -141,11 +141,7 @@ impl Recorder {
                 .collect(),
             edge_kinds: mesh
                 .edges()
-                .map(|e| match mesh.edge_kind(e) {
-                    EdgeKind::Boundary => 'B',
-                    EdgeKind::Plain => 'P',
-                    EdgeKind::Crease(c) => c.assignment.letter(),
-                })
+                .map(|e| crate::picture::kind_letter(mesh.edge_kind(e)))
                 .collect(),
             material_coords: mesh.uvs().iter().flat_map(|p| [p[0], p[1]]).collect(),
             first_new_vertex: first_new_vertex as u32,

@@ -12,5 +12,5 @@ pub use parse::{parse_script, ScriptError};
 pub use pattern::{pattern_script, PatternRun};
 pub use types::{
     CreaseSpec, FoldAllStep, FoldStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RampName,
-    RegionSpec, Script, SegmentSpec, SettleStep, SolverSpec, Step,
+    RegionSpec, Rgb, Script, SegmentSpec, SettleStep, SolverSpec, Step, ViewSpec,
 };

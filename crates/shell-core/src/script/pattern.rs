@@ -6,6 +6,7 @@ use fold_mesh::fold_format::{read_fold_with, ImportOptions};
 use super::apply::simulation_of;
 use super::types::{
     FoldAllStep, MaterialSpec, MeshSpec, PaperSpec, RampName, Script, SettleStep, SolverSpec, Step,
+    ViewSpec,
 };
 use super::ScriptError;
 use crate::Simulation;
@@ -128,6 +129,7 @@ pub fn pattern_script(
                 until_rest: true,
             }),
         ],
+        view: ViewSpec::default(),
     };
     let sim = simulation_of(mesh, &script).map_err(|e| err(e.to_string()))?;
     Ok((script, sim))
