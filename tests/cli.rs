@@ -539,3 +539,124 @@ fn a_fold_pattern_runs_with_all_creases_together_at_the_fold_percent() {
         "{err}"
     );
 }
+
+/// A PNG's width and height, from its header.
+fn png_size(path: &std::path::Path) -> (u32, u32) {
+    let b = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(
+        &b[..8],
+        b"\x89PNG\r\n\x1a\n",
+        "{} is not a PNG",
+        path.display()
+    );
+    let be = |i: usize| u32::from_be_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+    (be(16), be(20))
+}
+
+#[test]
+fn run_renders_the_final_state_stills_and_an_animation_and_render_reads_the_recording() {
+    let dir = temp("images");
+    let script = dir.join("half.toml");
+    std::fs::write(
+        &script,
+        format!("{PAPER}\n[solver]\nintegrator = \"quasi-static\"\ndt = 0.25\n\n[[step]]\nop = \"pin\"\nat = [\"bottom-left\", \"bottom-right\"]\n\n[[step]]\nop = \"fold\"\nfrom = \"left-mid\"\nto = \"right-mid\"\nangle = 120\nduration = 1\n\n[view]\nfront = \"#2060c0\"\nsize = [200, 120]\n"),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (code, stdout, err) = run(&[
+        "run",
+        script.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--frames",
+        "3",
+        "--animation",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(png_size(&out.join("half.png")), (200, 120));
+    for k in 0..3 {
+        assert_eq!(
+            png_size(&out.join(format!("half-frame-{k:03}.png"))),
+            (200, 120)
+        );
+    }
+    assert!(!out.join("half-frame-003.png").exists());
+    let gif = std::fs::read(out.join("half.gif")).unwrap();
+    assert_eq!(&gif[..6], b"GIF89a");
+    assert!(
+        stdout.contains("half.png") && stdout.contains("half.gif"),
+        "{stdout}"
+    );
+    // The last still is the final state: the same image as the PNG.
+    assert_eq!(
+        std::fs::read(out.join("half-frame-002.png")).unwrap(),
+        std::fs::read(out.join("half.png")).unwrap()
+    );
+    // `render` draws the recording's last frame the same way, with the recorded [view].
+    let again = dir.join("again.png");
+    let (code, stdout, err) = run(&[
+        "render",
+        out.join("half.mcap").to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("t = 1.0000 s"), "{stdout}");
+    assert_eq!(
+        std::fs::read(&again).unwrap(),
+        std::fs::read(out.join("half.png")).unwrap()
+    );
+    // An earlier time gives another frame; a missing file is bad input.
+    let (code, stdout, err) = run(&[
+        "render",
+        out.join("half.mcap").to_str().unwrap(),
+        "--at",
+        "0.3",
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(stdout.contains("t = 0.2500 s"), "{stdout}");
+    let (code, _, err) = run(&[
+        "render",
+        dir.join("nope.mcap").to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT);
+    assert!(err.contains("nope.mcap"), "{err}");
+    // --no-png: no image at all.
+    let bare = dir.join("bare");
+    let (code, _, err) = run(&[
+        "run",
+        script.to_str().unwrap(),
+        "--out",
+        bare.to_str().unwrap(),
+        "--no-png",
+        "-q",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!bare.join("half.png").exists() && bare.join("half.mcap").exists());
+}
+
+#[test]
+fn crease_draws_the_pattern_as_a_diagram() {
+    let script =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../assets/waterbomb-base.toml");
+    let dir = temp("diagram");
+    let png = dir.join("wb.png");
+    let (code, out, err) = run(&[
+        "crease",
+        script.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
+        "--size",
+        "300",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("wb.png"), "{out}");
+    assert_eq!(png_size(&png), (300, 300));
+    let (code, _, err) = run(&["crease", script.to_str().unwrap()]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT);
+    assert!(err.contains("--out") || err.contains("--png"), "{err}");
+}

@@ -46,7 +46,9 @@ pub enum Command {
     Crease(commands::crease::Args),
     /// Read a FOLD crease pattern and report its mesh and creases.
     Inspect(commands::inspect::Args),
-    /// Fold scripts or FOLD patterns: MCAP recording, final state as OBJ and FOLD.
+    /// Draw a frame of a recording as a PNG image.
+    Render(commands::render::Args),
+    /// Fold scripts or FOLD patterns: MCAP recording, final state as OBJ, FOLD and PNG.
     Run(commands::run::Args),
     /// Write a triangulated rectangular sheet as a FOLD file.
     Sheet(commands::sheet::Args),
@@ -90,6 +92,7 @@ where
         Command::Check(a) => commands::check::run(a, out).map(|()| 0),
         Command::Crease(a) => commands::crease::run(a, out).map(|()| 0),
         Command::Inspect(a) => commands::inspect::run(a, out).map(|()| 0),
+        Command::Render(a) => commands::render::run(a, out).map(|()| 0),
         Command::Run(a) => commands::run::run(a, out, err),
         Command::Sheet(a) => commands::sheet::run(a, out).map(|()| 0),
     };

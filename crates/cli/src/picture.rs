@@ -155,6 +155,7 @@ pub fn camera_of(view: &shell_core::script::ViewSpec) -> Camera {
     let d = Camera::default();
     Camera {
         direction: view.direction.unwrap_or(d.direction),
+        up: view.up.unwrap_or(d.up),
         projection: if view.orthographic {
             Projection::Orthographic
         } else {

@@ -6,6 +6,7 @@ pub mod crease;
 mod images;
 pub mod inspect;
 mod job;
+pub mod render;
 pub mod run;
 pub mod sheet;
 

@@ -142,12 +142,12 @@ pub fn parse_script(text: &str, file: &str) -> Result<Script, ScriptError> {
     }
     let v = &script.view;
     let view_err = |m: String| err(header_line("[view]", 0), None, None, format!("view: {m}"));
-    if let Some(d) = v.direction {
-        let n2: f64 = d.iter().map(|c| c * c).sum();
-        if !(n2.is_finite() && n2 > 0.0) {
-            return Err(view_err(format!(
-                "direction {d:?} must be a non-zero vector"
-            )));
+    for (key, d) in [("direction", v.direction), ("up", v.up)] {
+        if let Some(d) = d {
+            let n2: f64 = d.iter().map(|c| c * c).sum();
+            if !(n2.is_finite() && n2 > 0.0) {
+                return Err(view_err(format!("{key} {d:?} must be a non-zero vector")));
+            }
         }
     }
     if let Some([w, h]) = v.size {
@@ -178,8 +178,12 @@ pub(crate) fn material(m: &MaterialSpec) -> Result<Material, String> {
     }
 }
 
-/// Resolves a point (coordinates or a name) on a `w × h` sheet.
-pub(crate) fn resolve(p: &Point, w: f64, h: f64) -> Result<[f64; 2], String> {
+/// Resolves a point (coordinates or a name) on a `w × h` sheet whose lower-left corner is
+/// the origin, clamping coordinates within 10⁻⁹ of the larger side onto the sheet.
+///
+/// # Errors
+/// A message for an unknown name or a point outside the sheet.
+pub fn resolve(p: &Point, w: f64, h: f64) -> Result<[f64; 2], String> {
     let xy = match p {
         Point::At(a) => *a,
         Point::Named(n) => match n.as_str() {

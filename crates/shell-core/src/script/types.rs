@@ -29,6 +29,8 @@ pub struct ViewSpec {
     pub back: Option<Rgb>,
     /// Direction from the model towards the camera. Default a three-quarter view.
     pub direction: Option<[f64; 3]>,
+    /// The direction that points up in the image. Default +z (+y when looking along z).
+    pub up: Option<[f64; 3]>,
     /// Orthographic instead of perspective projection. Default false.
     #[serde(default)]
     pub orthographic: bool,
@@ -45,6 +47,7 @@ impl Default for ViewSpec {
             front: None,
             back: None,
             direction: None,
+            up: None,
             orthographic: false,
             size: None,
             creases: true,
