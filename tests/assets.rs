@@ -8,6 +8,8 @@
 //! of these limits comes from contact: there is no collision handling yet, so nothing
 //! stops a fold.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use prost::Message as _;
@@ -90,22 +92,17 @@ fn run(args: &[&str]) -> (u8, String) {
     (code, String::from_utf8_lossy(&err).into_owned())
 }
 
-/// (max, mean) |measured − target| over the mountain and valley edges of a result FOLD.
+/// (max, mean) |measured − target| over the mountain and valley edges of a result FOLD,
+/// and their count.
 fn crease_deviation(fold: &Path) -> (f64, f64, usize) {
-    let text = std::fs::read_to_string(fold).unwrap();
-    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let measured = doc["file_frames"][0]["edges_foldAngle"].as_array().unwrap();
-    let target = doc["edges_foldAngle"].as_array().unwrap();
-    let kind = doc["edges_assignment"].as_array().unwrap();
+    let (_, edges) = common::read_result(fold);
     let (mut max, mut sum, mut n) = (0.0f64, 0.0, 0);
-    for i in 0..kind.len() {
-        if kind[i] == "M" || kind[i] == "V" {
-            let d = (measured[i].as_f64().unwrap() - target[i].as_f64().unwrap()).abs();
-            assert!(d.is_finite());
-            max = max.max(d);
-            sum += d;
-            n += 1;
-        }
+    for e in common::creases(&edges) {
+        let d = (e.measured - e.target).abs();
+        assert!(d.is_finite());
+        max = max.max(d);
+        sum += d;
+        n += 1;
     }
     (max, sum / n.max(1) as f64, n)
 }

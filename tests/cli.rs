@@ -1,5 +1,7 @@
 //! The `shellfold` command line end to end, through the same `run` the binary calls.
 
+mod common;
+
 use std::path::PathBuf;
 
 fn patterns() -> PathBuf {
@@ -136,18 +138,17 @@ fn run_folds_an_asset_and_writes_obj_and_fold() {
     let fold =
         fold_mesh::fold_format::read_fold_file(dir.join("valley-fold-in-half.fold")).unwrap();
     fold.mesh.validate().unwrap();
-    let text = std::fs::read_to_string(dir.join("valley-fold-in-half.fold")).unwrap();
-    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let measured = doc["file_frames"][0]["edges_foldAngle"].as_array().unwrap();
-    let target = doc["edges_foldAngle"].as_array().unwrap();
-    let kind = doc["edges_assignment"].as_array().unwrap();
+    let (_, edges) = common::read_result(&dir.join("valley-fold-in-half.fold"));
     let mut n = 0;
-    for i in 0..kind.len() {
-        if kind[i] == "V" {
-            let (a, t) = (measured[i].as_f64().unwrap(), target[i].as_f64().unwrap());
-            assert!((a - t).abs() < 2.0, "edge {i}: {a}° vs {t}°");
-            n += 1;
-        }
+    for e in common::creases(&edges) {
+        assert_eq!(e.kind, "V");
+        assert!(
+            (e.measured - e.target).abs() < 2.0,
+            "{}° vs {}°",
+            e.measured,
+            e.target
+        );
+        n += 1;
     }
     assert!(n >= 10);
 }
@@ -453,11 +454,7 @@ fn a_fold_pattern_runs_with_all_creases_together_at_the_fold_percent() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("bird-base.fold: ok"), "{out}");
-    let text = std::fs::read_to_string(dir.join("bird-base.fold")).unwrap();
-    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let measured = doc["file_frames"][0]["edges_foldAngle"].as_array().unwrap();
-    let target = doc["edges_foldAngle"].as_array().unwrap();
-    let kind = doc["edges_assignment"].as_array().unwrap();
+    let (doc, edges) = common::read_result(&dir.join("bird-base.fold"));
     // The sheet is 0.1 m on its longer side, from the origin.
     let xs: Vec<f64> = doc["vertices_coords"]
         .as_array()
@@ -475,15 +472,10 @@ fn a_fold_pattern_runs_with_all_creases_together_at_the_fold_percent() {
     // The bird base is not rigidly foldable, so at 25 % the creases share the fold
     // unevenly; each still folds the way its assignment says.
     let mut n = 0;
-    for i in 0..kind.len() {
-        if kind[i] == "M" || kind[i] == "V" {
-            let (a, t) = (measured[i].as_f64().unwrap(), target[i].as_f64().unwrap());
-            assert!(
-                a * t > 0.0 && a.abs() < 0.5 * t.abs(),
-                "edge {i}: {a}° for {t}°"
-            );
-            n += 1;
-        }
+    for e in common::creases(&edges) {
+        let (a, t) = (e.measured, e.target);
+        assert!(a * t > 0.0 && a.abs() < 0.5 * t.abs(), "{a}° for {t}°");
+        n += 1;
     }
     assert!(n >= 12, "{n} creases");
     // A single crease (no vertex to share it with) goes exactly to the percentage, and a
@@ -508,14 +500,8 @@ fn a_fold_pattern_runs_with_all_creases_together_at_the_fold_percent() {
         "-q",
     ]);
     assert_eq!(code, 0, "{err}");
-    let text = std::fs::read_to_string(dir.join("one-crease.fold")).unwrap();
-    let doc: serde_json::Value = serde_json::from_str(&text).unwrap();
-    let measured = doc["file_frames"][0]["edges_foldAngle"].as_array().unwrap();
-    let kind = doc["edges_assignment"].as_array().unwrap();
-    let v: Vec<f64> = (0..kind.len())
-        .filter(|&i| kind[i] == "V")
-        .map(|i| measured[i].as_f64().unwrap())
-        .collect();
+    let (doc, edges) = common::read_result(&dir.join("one-crease.fold"));
+    let v: Vec<f64> = common::creases(&edges).map(|e| e.measured).collect();
     assert_eq!(v.len(), 1);
     assert!((v[0] - 90.0).abs() < 0.05, "{v:?}");
     let x_max = doc["vertices_coords"]
