@@ -1,6 +1,9 @@
 //! Cost of a 1024×1024 frame of a ~10k-triangle folded sheet: renderer creation, then ms per
 //! frame (CPU preparation, drawing, readback) over 10 frames after one warm-up.
 //!
+//! Then the overhead `--frames 30` adds to `shellfold run` of
+//! `assets/valley-fold-in-half.toml` (best of 2 runs each, alternating).
+//!
 //! `cargo bench -p shellfold-cli --bench render` prints the result and writes
 //! `bench/results/render.json` at the workspace root. With `SHELLFOLD_RENDER_PNG=path` it
 //! also saves the last frame there.
@@ -143,6 +146,8 @@ fn main() {
         }
     }
 
+    let (run_plain, run_frames) = frames_overhead();
+
     let commit = std::process::Command::new("git")
         .args(["rev-parse", "--short", "HEAD"])
         .output()
@@ -174,6 +179,10 @@ fn main() {
         "first_frame_ms": (first_ms * 10.0).round() / 10.0,
         "frame_ms_min": (min * 10.0).round() / 10.0,
         "frame_ms_mean": (mean * 10.0).round() / 10.0,
+        "run": "assets/valley-fold-in-half.toml",
+        "run_s_without_images": (run_plain * 100.0).round() / 100.0,
+        "run_s_with_frames_30": (run_frames * 100.0).round() / 100.0,
+        "frames_30_overhead_s": ((run_frames - run_plain) * 100.0).round() / 100.0,
     });
     let text = format!("{json}\n");
     print!("{text}");
@@ -183,4 +192,31 @@ fn main() {
             eprintln!("render bench: writing {dir}/render.json: {e}");
         }
     }
+}
+
+/// Best wall time of `shellfold run` on the valley fold without images and with
+/// `--frames 30` (2 alternating runs each), in seconds.
+fn frames_overhead() -> (f64, f64) {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let script = format!("{root}/assets/valley-fold-in-half.toml");
+    let out = std::env::temp_dir().join(format!("shellfold-bench-{}", std::process::id()));
+    let out = out.to_string_lossy().into_owned();
+    let time = |extra: &[&str]| {
+        let mut args = vec!["shellfold", "run", &script, "--out", &out, "-q", "--no-png"];
+        args.extend_from_slice(extra);
+        let t = Instant::now();
+        let code = shellfold_cli::run(args, &mut std::io::sink(), &mut std::io::stderr());
+        if code != 0 {
+            eprintln!("render bench: shellfold run exited {code}");
+            std::process::exit(1);
+        }
+        t.elapsed().as_secs_f64()
+    };
+    let (mut plain, mut frames) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..2 {
+        plain = plain.min(time(&[]));
+        frames = frames.min(time(&["--frames", "30"]));
+    }
+    let _ = std::fs::remove_dir_all(&out);
+    (plain, frames)
 }
