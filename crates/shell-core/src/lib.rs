@@ -31,6 +31,7 @@ pub mod integrate;
 pub mod linsolve;
 mod material;
 mod model;
+pub mod reference;
 mod schedule;
 pub mod script;
 mod simulation;

@@ -1,0 +1,237 @@
+//! Reference problems with known answers, shared by the CI accuracy test
+//! (`tests/reference.rs`) and the speed-against-accuracy bench (`benches/speed_accuracy.rs`).
+//!
+//! Each problem runs at a [`Config`] (integrator, dt, mesh edge length, factorisation reuse)
+//! and returns a [`Run`]: its errors against the reference, the work done (wall time, Newton
+//! and CG iterations, factorisations, degrees of freedom, peak memory) and an [`Outcome`].
+//!
+//! - [`rollup`]: a strip bent by a prescribed end rotation φ; reaction moment and energy
+//!   against `D_eff b φ / L` and `D_eff b φ² / (2L)`.
+//! - [`cantilever`]: a clamped strip under self-weight or a tip load against the
+//!   inextensible [`elastica`].
+//! - [`crease`]: a single crease folded to a target angle: the equilibrium angle and the
+//!   time to settle within 1°.
+//! - [`swing`]: a pinned sheet swinging under gravity against runs at dt/16 and on a mesh
+//!   refined twice.
+//!
+//! Stiffness used by the references: a strip free to curve across its width bends with
+//! [`FREE_STRIP_STIFFNESS`]` · D` in the Discrete Shells hinge model (its effective bending
+//! Poisson ratio is −1/3 on near-equilateral meshes; `tests/solver.rs` measures the
+//! convergence and `docs/solver.md` derives it), so the strip references use that stiffness
+//! and also report the error against the plate value D.
+
+pub mod cantilever;
+pub mod crease;
+pub mod elastica;
+pub mod rollup;
+pub mod swing;
+
+use std::time::Instant;
+
+use crate::{Integrator, Pins, SolverParams, StepDiagnostics};
+use fold_mesh::{Mesh, Resolution};
+
+/// The effective bending stiffness of a strip free to curve across its width, as a fraction
+/// of the plate stiffness D: `1 − ν_b²` with the hinge model's bending Poisson ratio
+/// `ν_b = −1/3`.
+pub const FREE_STRIP_STIFFNESS: f64 = 8.0 / 9.0;
+
+/// One point of the speed/accuracy matrix.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct Config {
+    /// The time integrator (quasi-static: dt is the load increment in pseudo-time).
+    pub integrator: Integrator,
+    /// The time step (s).
+    pub dt: f64,
+    /// The target mesh edge length (m).
+    pub edge_length: f64,
+    /// Reuse the numeric factorisation as a CG preconditioner
+    /// ([`crate::linsolve::LinearOptions::reuse_factorization`]).
+    pub reuse: bool,
+}
+
+impl Config {
+    /// The solver parameters of this configuration.
+    pub fn params(&self) -> SolverParams {
+        let mut p = SolverParams::new(self.integrator);
+        p.linear.reuse_factorization = self.reuse;
+        p
+    }
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// It reached its answer.
+    Stable,
+    /// A step failed (NaN, Newton failure or energy blow-up at the smallest sub-step).
+    Diverged(String),
+    /// It stayed bounded but lost the motion (numerical damping) or did not reach the target
+    /// within the problem's time.
+    TooDamped,
+    /// A static problem whose dynamic run was still moving when the time ran out.
+    Unsettled,
+}
+
+impl Outcome {
+    /// A short name: `stable`, `diverged`, `too-damped`, `unsettled`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Outcome::Stable => "stable",
+            Outcome::Diverged(_) => "diverged",
+            Outcome::TooDamped => "too-damped",
+            Outcome::Unsettled => "unsettled",
+        }
+    }
+}
+
+/// The result of one problem at one configuration.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Run {
+    /// The problem's name (`rollup`, `cantilever-weight-w5`, ...).
+    pub problem: String,
+    /// The configuration.
+    pub config: Config,
+    /// How it ended.
+    pub outcome: Outcome,
+    /// The headline error (relative, dimensionless): the largest of [`Run::errors`] that the
+    /// problem names as its measure. `NaN` when it diverged.
+    pub error: f64,
+    /// Every error measured, by name (relative unless the name says otherwise).
+    pub errors: Vec<(&'static str, f64)>,
+    /// Wall time of the run, model building included (s).
+    pub wall_seconds: f64,
+    /// Steps taken.
+    pub steps: usize,
+    /// Newton iterations.
+    pub newton: usize,
+    /// CG iterations (factorisation reuse).
+    pub cg: usize,
+    /// Numeric factorisations.
+    pub factorizations: usize,
+    /// Rejected sub-steps.
+    pub rejected: usize,
+    /// Degrees of freedom (3 per free vertex).
+    pub dofs: usize,
+    /// Vertices of the mesh.
+    pub vertices: usize,
+    /// Peak resident memory of the process during the run (bytes): `VmHWM` from
+    /// `/proc/self/status` after resetting it through `/proc/self/clear_refs`; `None` where
+    /// that is not available. Process-wide, so it includes everything else resident.
+    pub peak_rss: Option<u64>,
+}
+
+impl Run {
+    /// The named error.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.errors.iter().find(|(n, _)| *n == name).map(|e| e.1)
+    }
+}
+
+/// Accumulates step diagnostics and times a run.
+pub(crate) struct Meter {
+    start: Instant,
+    pub steps: usize,
+    pub newton: usize,
+    pub cg: usize,
+    pub factorizations: usize,
+    pub rejected: usize,
+}
+
+impl Meter {
+    pub fn start() -> Meter {
+        reset_peak_rss();
+        Meter {
+            start: Instant::now(),
+            steps: 0,
+            newton: 0,
+            cg: 0,
+            factorizations: 0,
+            rejected: 0,
+        }
+    }
+
+    pub fn add(&mut self, d: &StepDiagnostics) {
+        self.steps += 1;
+        self.newton += d.newton_iterations;
+        self.cg += d.cg_iterations;
+        self.factorizations += d.factorizations;
+        self.rejected += d.rejected;
+    }
+
+    /// The run's record; the headline error is the largest of `headline` among `errors`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn finish(
+        self,
+        problem: String,
+        config: Config,
+        outcome: Outcome,
+        errors: Vec<(&'static str, f64)>,
+        headline: &[&str],
+        mesh: &Mesh,
+        pins: &Pins,
+    ) -> Run {
+        let wall_seconds = self.start.elapsed().as_secs_f64();
+        let error = if matches!(outcome, Outcome::Diverged(_)) {
+            f64::NAN
+        } else {
+            errors
+                .iter()
+                .filter(|(n, _)| headline.contains(n))
+                .map(|e| e.1)
+                .fold(0.0, f64::max)
+        };
+        let n = mesh.n_vertices();
+        Run {
+            problem,
+            config,
+            outcome,
+            error,
+            errors,
+            wall_seconds,
+            steps: self.steps,
+            newton: self.newton,
+            cg: self.cg,
+            factorizations: self.factorizations,
+            rejected: self.rejected,
+            dofs: 3 * (0..n).filter(|&v| !pins.is_pinned(v)).count(),
+            vertices: n,
+            peak_rss: peak_rss(),
+        }
+    }
+}
+
+/// Resets the process's peak-RSS counter (Linux: writing 5 to `/proc/self/clear_refs`).
+fn reset_peak_rss() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+/// The process's peak resident set (`VmHWM`) in bytes, where `/proc` has it.
+pub fn peak_rss() -> Option<u64> {
+    let s = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = s.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
+}
+
+/// A `length × width` rectangle with near-equilateral triangles of edge `edge`.
+pub(crate) fn rectangle(length: f64, width: f64, edge: f64) -> Mesh {
+    Mesh::rectangle(length, width, Resolution::EdgeLength(edge)).expect("rectangle mesh")
+}
+
+/// Pins every vertex whose rest (u, v) satisfies `f`, at its rest position in the plane.
+pub(crate) fn pin_where(mesh: &Mesh, f: impl Fn([f64; 2]) -> bool) -> Pins {
+    let mut pins = Pins::new(mesh.n_vertices());
+    for v in mesh.vertices() {
+        let p = mesh.uv(v);
+        if f(p) {
+            pins.pin(v.idx(), crate::Vec3::new(p[0], p[1], 0.0));
+        }
+    }
+    pins
+}
+
+/// Relative error `|a − b| / |b|`.
+pub(crate) fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}

@@ -1,0 +1,178 @@
+//! Roll-up of a strip by a prescribed end rotation φ: a strip clamped at one end (two
+//! columns of vertices) whose other end (two columns) is carried rigidly along the circular
+//! arc of curvature φ/L, rotating by φ. A uniform moment bends the strip into that arc, so
+//! the reaction moment at the end is `D_eff b φ / L` and the elastic energy
+//! `D_eff b φ² / (2L)`; at φ = 2π the strip closes into a circle of radius L/2π.
+//!
+//! `D_eff` is [`FREE_STRIP_STIFFNESS`]` · D`: far from the clamps the strip is free to
+//! curve across its width (kami strip of width L/4 at φ = 2π: the Searle parameter b²/(R t)
+//! is in the hundreds, the wide-plate limit), which the hinge model gives 8/9 of the plate
+//! stiffness. Errors against D are reported too (`moment_vs_d`, `energy_vs_d`).
+//!
+//! The end rotation ramps linearly over the first second (pins follow moving targets);
+//! quasi-static runs take load increments of dt and then settle, dynamic runs settle within
+//! [`MAX_TIME`] s.
+
+use super::{pin_where, rectangle, rel, Config, Meter, Outcome, Run, FREE_STRIP_STIFFNESS};
+use crate::{
+    settle, step, Integrator, Material, ModelOptions, Schedule, ShellModel, State, Vec3, Workspace,
+};
+
+/// Simulated time a dynamic run may take to come to rest (s).
+pub const MAX_TIME: f64 = 6.0;
+
+/// The free length of the strip (m).
+pub const LENGTH: f64 = 0.1;
+
+/// The strip's width (m).
+pub const WIDTH: f64 = 0.025;
+
+/// Where the rest point at arc length `s` from the clamp (negative: inside the clamp; past
+/// L: inside the end grip) goes when the strip between is bent to the arc of turning `phi`.
+fn arc(s: f64, y: f64, phi: f64) -> Vec3 {
+    if phi.abs() < 1e-12 {
+        return Vec3::new(s, y, 0.0);
+    }
+    let r = LENGTH / phi;
+    let along = s.clamp(0.0, LENGTH);
+    let th = along / r;
+    let p = Vec3::new(r * th.sin(), y, r * (1.0 - th.cos()));
+    // Rigid continuation along the tangent beyond either end.
+    p + (s - along) * Vec3::new(th.cos(), 0.0, th.sin())
+}
+
+/// The reference reaction moment and energy for turning `phi` (N·m, J), with `D_eff` and
+/// with D.
+pub fn reference(phi: f64) -> ((f64, f64), (f64, f64)) {
+    let d = Material::preset("kami").expect("kami").bending_stiffness();
+    let at = |k: f64| {
+        (
+            k * WIDTH * phi / LENGTH,
+            k * WIDTH * phi * phi / (2.0 * LENGTH),
+        )
+    };
+    (at(FREE_STRIP_STIFFNESS * d), at(d))
+}
+
+/// Runs the roll-up to turning `phi` at `config`. Errors: `moment`, `energy` (against
+/// `D_eff`; both are the headline), `moment_vs_d`, `energy_vs_d`, and `circle` (largest
+/// distance of a centre-line vertex from the arc of radius L/φ, over L).
+pub fn run(phi: f64, config: &Config) -> Run {
+    let meter = Meter::start();
+    let mut meter = meter;
+    let mat = Material::preset("kami").expect("kami");
+    let n = (LENGTH / config.edge_length).round().max(2.0);
+    let h = LENGTH / n;
+    let mesh = rectangle(LENGTH + 2.0 * h, WIDTH, h);
+    let mut model = ShellModel::new(&mesh, &mat, &ModelOptions::default()).expect("model");
+    let mut state = State::flat(&mesh);
+    let tol = 1e-9 * LENGTH;
+    let mut pins = pin_where(&mesh, |p| p[0] <= h + tol || p[0] >= LENGTH + h - tol);
+    let grip: Vec<usize> = mesh
+        .vertices()
+        .filter(|&v| mesh.uv(v)[0] >= LENGTH + h - tol)
+        .map(|v| v.idx())
+        .collect();
+    let uv = mesh.uvs().to_vec();
+    let params = config.params();
+    let mut ws = Workspace::new();
+    let sched = Schedule::new();
+    let mut outcome = Outcome::Stable;
+    // Ramp the end rotation over one second.
+    while state.t < 1.0 - 1e-9 && outcome == Outcome::Stable {
+        let dt = config.dt.min(1.0 - state.t);
+        let a = phi * ((state.t + dt) / 1.0).min(1.0);
+        for &v in &grip {
+            pins.pin(v, arc(uv[v][0] - h, uv[v][1], a));
+        }
+        match step(&params, &mut model, &mut state, &pins, &sched, dt, &mut ws) {
+            Ok(d) => meter.add(&d),
+            Err(e) => outcome = Outcome::Diverged(e.to_string()),
+        }
+    }
+    if outcome == Outcome::Stable {
+        let quasi = config.integrator == Integrator::QuasiStatic;
+        let (dt, max_time) = if quasi {
+            (1.0, 5.0)
+        } else {
+            (config.dt, MAX_TIME)
+        };
+        match settle(
+            &params,
+            &mut model,
+            &mut state,
+            &pins,
+            &sched,
+            dt,
+            max_time,
+            &mut ws,
+            |_, d| meter.add(d),
+        ) {
+            Ok(r) if !r.settled => outcome = Outcome::Unsettled,
+            Ok(_) => {}
+            Err(e) => outcome = Outcome::Diverged(e.to_string()),
+        }
+    }
+    // The reaction moment as the work-conjugate of the end rotation, dM = dE/dφ, by a
+    // central difference of quasi-static equilibria at φ ± δ from the settled state. (The
+    // grip's reaction forces are no measure: holding the end's position as well as its
+    // rotation leaves a small axial misfit that the membrane, 10⁹ times stiffer than bending
+    // per unit strain, turns into end forces whose lever arms swamp the moment.)
+    let e = model.energy(&state.x).expect("energy");
+    let energy_at = |a: f64, model: &mut ShellModel, pins: &mut crate::Pins| -> f64 {
+        for &v in &grip {
+            pins.pin(v, arc(uv[v][0] - h, uv[v][1], a));
+        }
+        let mut s = state.clone();
+        let qs = crate::SolverParams::new(Integrator::QuasiStatic);
+        let mut w = Workspace::new();
+        match step(&qs, model, &mut s, pins, &sched, 1.0, &mut w) {
+            Ok(_) => model
+                .energy(&s.x)
+                .map(|e| e.stretch + e.bend)
+                .unwrap_or(f64::NAN),
+            Err(_) => f64::NAN,
+        }
+    };
+    let delta = 1e-3 * phi.abs().max(1e-3);
+    let moment = if outcome == Outcome::Stable {
+        let ep = energy_at(phi + delta, &mut model, &mut pins);
+        let em = energy_at(phi - delta, &mut model, &mut pins);
+        ((ep - em) / (2.0 * delta)).abs()
+    } else {
+        f64::NAN
+    };
+    let energy = e.stretch + e.bend;
+    let ((m_ref, e_ref), (m_d, e_d)) = reference(phi);
+    // Centre line: distance from the circle of radius L/φ about its centre.
+    let circle = if phi.abs() > 1e-12 {
+        let r = LENGTH / phi;
+        let centre = Vec3::new(0.0, 0.0, r);
+        (0..mesh.n_vertices())
+            .filter(|&v| !pins.is_pinned(v))
+            .map(|v| {
+                let p = state.x[v];
+                let d = Vec3::new(p.x - centre.x, 0.0, p.z - centre.z).norm();
+                (d - r.abs()).abs() / LENGTH
+            })
+            .fold(0.0, f64::max)
+    } else {
+        0.0
+    };
+    let errors = vec![
+        ("moment", rel(moment, m_ref)),
+        ("energy", rel(energy, e_ref)),
+        ("moment_vs_d", rel(moment, m_d)),
+        ("energy_vs_d", rel(energy, e_d)),
+        ("circle", circle),
+    ];
+    meter.finish(
+        format!("rollup-{:.0}deg", phi.to_degrees()),
+        *config,
+        outcome,
+        errors,
+        &["moment", "energy"],
+        &mesh,
+        &pins,
+    )
+}

@@ -1,0 +1,167 @@
+//! Each reference problem of `shell_core::reference` at one cheap configuration, asserting
+//! its error bound so that accuracy cannot silently regress. The bounds are what the model
+//! reaches there (see each test), against the references with the hinge model's effective
+//! stiffness 8/9 D where a strip is free to curve across its width.
+
+use shell_core::reference::{
+    cantilever, crease, elastica::elastica, rollup, swing, Config, Outcome, Run,
+};
+use shell_core::Integrator;
+
+fn cfg(integrator: Integrator, dt: f64, edge_length: f64) -> Config {
+    Config {
+        integrator,
+        dt,
+        edge_length,
+        reuse: true,
+    }
+}
+
+fn show(r: &Run) {
+    eprintln!(
+        "{}: {:?} {} error {:.4} {:?} newton {} steps {} dofs {} wall {:.2}s",
+        r.problem,
+        r.config.integrator.name(),
+        r.outcome.name(),
+        r.error,
+        r.errors,
+        r.newton,
+        r.steps,
+        r.dofs,
+        r.wall_seconds
+    );
+}
+
+#[test]
+fn elastica_matches_the_published_values() {
+    for (w, k, d, s) in [
+        (1.0, 0.0, 0.12347, 0.00875),
+        (5.0, 0.0, 0.49591, 0.15334),
+        (10.0, 0.0, 0.70020, 0.34365),
+        (0.0, 1.0, 0.30172, 0.05643),
+        (0.0, 4.0, 0.66996, 0.32894),
+        (0.0, 10.0, 0.81061, 0.55500),
+    ] {
+        let (dd, ss) = elastica(w, k);
+        assert!(
+            (dd - d).abs() < 2e-5 && (ss - s).abs() < 2e-5,
+            "w = {w}, k = {k}: {dd}, {ss}"
+        );
+    }
+}
+
+#[test]
+fn rollup_to_a_circle() {
+    // φ = 2π on 30 elements along L, quasi-static in 8 increments. At this curvature the
+    // kami strip is a wide plate (Searle parameter b²/(R t) ≈ 560), so it bends
+    // cylindrically with the plate stiffness D, as the EI = D·b says; against D the
+    // energy is 2.9 % high and the moment 3.8 % high here (5.1 % and 6.9 % on 20
+    // elements: an O(h/L) excess at the clamps that refinement removes). 1 % is not reached
+    // at a cheap configuration; the bounds below are what is.
+    let r = rollup::run(
+        std::f64::consts::TAU,
+        &cfg(Integrator::QuasiStatic, 1.0 / 8.0, rollup::LENGTH / 30.0),
+    );
+    show(&r);
+    assert_eq!(r.outcome, Outcome::Stable);
+    let get = |n: &str| r.get(n).unwrap();
+    assert!(
+        get("energy_vs_d") < 0.035,
+        "energy off D·bφ²/2L by {}",
+        get("energy_vs_d")
+    );
+    assert!(
+        get("moment_vs_d") < 0.045,
+        "moment off D·bφ/L by {}",
+        get("moment_vs_d")
+    );
+    // Closed into a circle of radius L/2π: every free vertex within 3 % of L of it.
+    assert!(get("circle") < 0.03, "circle {}", get("circle"));
+}
+
+#[test]
+fn cantilevers_match_the_elastica_with_the_effective_stiffness() {
+    // 32 elements along L, quasi-static in 4 load increments: the tip deflection is within
+    // 2 % of the elastica with 8/9 D (measured 0.4 %, 1.5 %, 2.0 %, 0.3 %); against the
+    // elastica with D it is 3–12 % off, which is the hinge model, not the solver.
+    for load in [
+        cantilever::Load::Weight(1.0),
+        cantilever::Load::Weight(5.0),
+        cantilever::Load::Tip(1.0),
+        cantilever::Load::Tip(4.0),
+    ] {
+        let l = cantilever::length(load);
+        let r = cantilever::run(load, &cfg(Integrator::QuasiStatic, 0.25, l / 32.0));
+        show(&r);
+        assert_eq!(r.outcome, Outcome::Stable, "{}", r.problem);
+        assert!(
+            r.error < 0.02,
+            "{}: deflection off by {}",
+            r.problem,
+            r.error
+        );
+        assert!(
+            r.get("shortening").unwrap() < 0.06,
+            "{}: shortening off by {:?}",
+            r.problem,
+            r.get("shortening")
+        );
+    }
+}
+
+#[test]
+fn crease_reaches_its_target_and_settles_within_a_degree() {
+    for integ in [Integrator::QuasiStatic, Integrator::BackwardEuler] {
+        let r = crease::run(90.0, &cfg(integ, 1.0 / 60.0, 0.01));
+        show(&r);
+        assert_eq!(r.outcome, Outcome::Stable, "{}", integ.name());
+        assert!(r.error < 1e-3, "{}: angle off by {}", integ.name(), r.error);
+        let t = r.get("settle_time").unwrap();
+        assert!(
+            t <= crease::RAMP + 0.1,
+            "{}: settled only at {t} s",
+            integ.name()
+        );
+    }
+}
+
+#[test]
+fn swing_newmark_converges_in_time_and_backward_euler_damps() {
+    let edge = 0.01;
+    let dt = 0.01;
+    let same = swing::reference(edge, dt / 32.0, swing::HORIZON);
+    let fine = swing::reference(edge / 4.0, dt / 32.0, swing::HORIZON);
+    let nm = |dt: f64| {
+        swing::run(
+            &cfg(Integrator::NEWMARK, dt, edge),
+            swing::HORIZON,
+            &same,
+            &fine,
+        )
+    };
+    let (coarse, half) = (nm(dt), nm(dt / 2.0));
+    show(&coarse);
+    show(&half);
+    let temporal = |r: &Run| r.get("temporal").unwrap();
+    assert_eq!(coarse.outcome, Outcome::Stable);
+    assert!(temporal(&coarse) < 0.15, "temporal {}", temporal(&coarse));
+    // Halving dt cuts the error to 0.42 of itself (between first and second order: the
+    // average-acceleration rule is second order, the membrane's fast modes are not resolved).
+    assert!(
+        temporal(&half) < 0.5 * temporal(&coarse),
+        "{} then {}",
+        temporal(&coarse),
+        temporal(&half)
+    );
+    assert!(coarse.get("amplitude").unwrap() > 0.95);
+    // The mesh's own error (lumped masses of the pinned row): under 10 % on 10 mm edges.
+    assert!(coarse.get("spatial").unwrap() < 0.1);
+    let be = swing::run(
+        &cfg(Integrator::BackwardEuler, dt, edge),
+        swing::HORIZON,
+        &same,
+        &fine,
+    );
+    show(&be);
+    assert_eq!(be.outcome, Outcome::TooDamped, "backward Euler at 10 ms");
+}
