@@ -42,9 +42,10 @@ const ASSETS: &[Expect] = &[
     },
     Expect {
         file: "elephant.toml",
-        max_dev: 2.0,
+        max_dev: 4.0,
         mean_dev: 0.5,
-        why: COMPATIBLE,
+        why: "all within 2° but the last edge of each ear crease, at the outline, where the \
+              small boundary triangles bend (measured 156.4° of 160°)",
     },
     Expect {
         file: "curled-sheet.toml",
@@ -62,7 +63,7 @@ const ASSETS: &[Expect] = &[
     Expect {
         file: "dog.toml",
         max_dev: 50.0,
-        mean_dev: 10.0,
+        mean_dev: 8.0,
         why: "the double fold of the tail and the reverse fold of the head meet the back at \
               vertices whose targets agree only when flat folded; panels bend (measured at most \
               46°, near the tail's vertex)",
