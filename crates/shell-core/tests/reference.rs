@@ -66,14 +66,14 @@ fn rollup_to_a_circle() {
     assert_eq!(r.outcome, Outcome::Stable);
     let get = |n: &str| r.get(n).unwrap();
     assert!(
-        get("energy_vs_d") < 0.035,
+        get("energy") < 0.035,
         "energy off D·bφ²/2L by {}",
-        get("energy_vs_d")
+        get("energy")
     );
     assert!(
-        get("moment_vs_d") < 0.045,
+        get("moment") < 0.045,
         "moment off D·bφ/L by {}",
-        get("moment_vs_d")
+        get("moment")
     );
     // Closed into a circle of radius L/2π: every free vertex within 3 % of L of it.
     assert!(get("circle") < 0.03, "circle {}", get("circle"));
@@ -129,8 +129,8 @@ fn crease_reaches_its_target_and_settles_within_a_degree() {
 fn swing_newmark_converges_in_time_and_backward_euler_damps() {
     let edge = 0.01;
     let dt = 0.01;
-    let same = swing::reference(edge, dt / 32.0, swing::HORIZON);
-    let fine = swing::reference(edge / 4.0, dt / 32.0, swing::HORIZON);
+    let same = swing::reference(edge, dt / 16.0, swing::HORIZON);
+    let fine = swing::reference(edge / 4.0, dt / 16.0, swing::HORIZON);
     let nm = |dt: f64| {
         swing::run(
             &cfg(Integrator::NEWMARK, dt, edge),

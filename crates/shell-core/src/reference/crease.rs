@@ -84,7 +84,11 @@ pub fn run(target_deg: f64, config: &Config) -> Run {
     }
     let angle = mean(&model, &state);
     let settled = last_out < MAX_TIME - 1e-9;
-    let settle_time = if settled { last_out } else { f64::INFINITY };
+    let settle_time = if settled && outcome == Outcome::Stable {
+        last_out
+    } else {
+        f64::INFINITY
+    };
     if outcome == Outcome::Stable && !settled {
         // Still oscillating about the target, or stuck short of it.
         let short = (angle - target).abs() > 1f64.to_radians()

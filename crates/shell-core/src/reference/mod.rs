@@ -14,11 +14,12 @@
 //! - [`swing`]: a pinned sheet swinging under gravity against runs at dt/16 and on a mesh
 //!   refined twice.
 //!
-//! Stiffness used by the references: a strip free to curve across its width bends with
-//! [`FREE_STRIP_STIFFNESS`]` · D` in the Discrete Shells hinge model (its effective bending
-//! Poisson ratio is −1/3 on near-equilateral meshes; `tests/solver.rs` measures the
-//! convergence and `docs/solver.md` derives it), so the strip references use that stiffness
-//! and also report the error against the plate value D.
+//! Stiffness used by the references: a narrow strip, free to curve across its width, bends
+//! with [`FREE_STRIP_STIFFNESS`]` · D` in the Discrete Shells hinge model (its effective
+//! bending Poisson ratio is −1/3 on near-equilateral meshes; `tests/solver.rs` measures the
+//! convergence and `docs/solver.md` derives it), so the cantilever references use that
+//! stiffness; the roll-up at φ = 2π is in the wide-plate regime and uses D. Each reports
+//! the error against the other stiffness too.
 
 pub mod cantilever;
 pub mod crease;

@@ -4,10 +4,12 @@
 //! the reaction moment at the end is `D_eff b φ / L` and the elastic energy
 //! `D_eff b φ² / (2L)`; at φ = 2π the strip closes into a circle of radius L/2π.
 //!
-//! `D_eff` is [`FREE_STRIP_STIFFNESS`]` · D`: far from the clamps the strip is free to
-//! curve across its width (kami strip of width L/4 at φ = 2π: the Searle parameter b²/(R t)
-//! is in the hundreds, the wide-plate limit), which the hinge model gives 8/9 of the plate
-//! stiffness. Errors against D are reported too (`moment_vs_d`, `energy_vs_d`).
+//! `D_eff` is the plate stiffness D, as the issue's `EI = D·b` says: at φ = 2π the kami
+//! strip (width 25 mm, R = 16 mm, t = 0.07 mm) has a Searle parameter b²/(R t) ≈ 560, the
+//! wide-plate limit, where anticlastic curvature is confined to the edges and the strip
+//! bends cylindrically (`tests/cylinder.rs` calibrates the hinges to D there). A narrow
+//! strip would bend with [`FREE_STRIP_STIFFNESS`]` · D` instead (the cantilevers); the
+//! errors against that are reported too (`moment_vs_8_9d`, `energy_vs_8_9d`).
 //!
 //! The end rotation ramps linearly over the first second (pins follow moving targets);
 //! quasi-static runs take load increments of dt and then settle, dynamic runs settle within
@@ -41,8 +43,8 @@ fn arc(s: f64, y: f64, phi: f64) -> Vec3 {
     p + (s - along) * Vec3::new(th.cos(), 0.0, th.sin())
 }
 
-/// The reference reaction moment and energy for turning `phi` (N·m, J), with `D_eff` and
-/// with D.
+/// The reference reaction moment and energy for turning `phi` (N·m, J), with D and with
+/// 8/9 D.
 pub fn reference(phi: f64) -> ((f64, f64), (f64, f64)) {
     let d = Material::preset("kami").expect("kami").bending_stiffness();
     let at = |k: f64| {
@@ -51,11 +53,11 @@ pub fn reference(phi: f64) -> ((f64, f64), (f64, f64)) {
             k * WIDTH * phi * phi / (2.0 * LENGTH),
         )
     };
-    (at(FREE_STRIP_STIFFNESS * d), at(d))
+    (at(d), at(FREE_STRIP_STIFFNESS * d))
 }
 
 /// Runs the roll-up to turning `phi` at `config`. Errors: `moment`, `energy` (against
-/// `D_eff`; both are the headline), `moment_vs_d`, `energy_vs_d`, and `circle` (largest
+/// D; both are the headline), `moment_vs_8_9d`, `energy_vs_8_9d`, and `circle` (largest
 /// distance of a centre-line vertex from the arc of radius L/φ, over L).
 pub fn run(phi: f64, config: &Config) -> Run {
     let meter = Meter::start();
@@ -143,7 +145,7 @@ pub fn run(phi: f64, config: &Config) -> Run {
         f64::NAN
     };
     let energy = e.stretch + e.bend;
-    let ((m_ref, e_ref), (m_d, e_d)) = reference(phi);
+    let ((m_ref, e_ref), (m_n, e_n)) = reference(phi);
     // Centre line: distance from the circle of radius L/φ about its centre.
     let circle = if phi.abs() > 1e-12 {
         let r = LENGTH / phi;
@@ -162,8 +164,8 @@ pub fn run(phi: f64, config: &Config) -> Run {
     let errors = vec![
         ("moment", rel(moment, m_ref)),
         ("energy", rel(energy, e_ref)),
-        ("moment_vs_d", rel(moment, m_d)),
-        ("energy_vs_d", rel(energy, e_d)),
+        ("moment_vs_8_9d", rel(moment, m_n)),
+        ("energy_vs_8_9d", rel(energy, e_n)),
         ("circle", circle),
     ];
     meter.finish(

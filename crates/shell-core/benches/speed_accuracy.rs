@@ -1,0 +1,621 @@
+//! Speed against accuracy: every reference problem of `shell_core::reference` over a matrix
+//! of integrator × dt × mesh edge length × factorisation reuse, recording wall time,
+//! iterations, factorisations, peak memory and the error against the reference.
+//!
+//! `cargo bench -p shell-core --bench speed_accuracy [-- quick]` writes
+//! `bench/results/speed_accuracy.{csv,json}` (machine and commit in the JSON) and the charts
+//! `bench/charts/pareto-<problem>.png` (error against wall time, Pareto front joined),
+//! `bench/charts/stability.png` (dt against edge length per integrator on the swing) and
+//! `bench/charts/accuracy-vs-dofs.png`. `quick` (or `SPEED_ACCURACY_QUICK=1`) runs a
+//! subset. Charts need a TrueType font: DejaVu Sans from the system, or the file named by
+//! `SPEED_ACCURACY_FONT`; without one the charts are skipped.
+
+use std::f64::consts::TAU;
+use std::fmt::Write as _;
+
+use plotters::prelude::*;
+use shell_core::reference::{cantilever, crease, rollup, swing, Config, Outcome, Run};
+use shell_core::Integrator;
+
+const INTEGRATORS: [Integrator; 6] = [
+    Integrator::QuasiStatic,
+    Integrator::BackwardEuler,
+    Integrator::NEWMARK,
+    Integrator::NEWMARK_DAMPED,
+    Integrator::ExplicitEuler,
+    Integrator::SymplecticEuler,
+];
+
+fn colour(i: Integrator) -> RGBColor {
+    match INTEGRATORS.iter().position(|&j| j == i).unwrap_or(0) {
+        0 => RGBColor(0, 114, 178),
+        1 => RGBColor(213, 94, 0),
+        2 => RGBColor(0, 158, 115),
+        3 => RGBColor(204, 121, 167),
+        4 => RGBColor(230, 159, 0),
+        _ => RGBColor(86, 180, 233),
+    }
+}
+
+fn cfg(integrator: Integrator, dt: f64, edge_length: f64, reuse: bool) -> Config {
+    Config {
+        integrator,
+        dt,
+        edge_length,
+        reuse,
+    }
+}
+
+fn report(r: &Run) {
+    println!(
+        "{:<22} {:>16} {:>9.2e} {:>8.5} {:>5} {:>11} {:>10.3e} {:>8.3} {:>6} {:>6} {:>5} {:>6} {:>7.1}",
+        r.problem,
+        r.config.integrator.name(),
+        r.config.dt,
+        r.config.edge_length,
+        r.config.reuse,
+        r.outcome.name(),
+        r.error,
+        r.wall_seconds,
+        r.newton,
+        r.cg,
+        r.factorizations,
+        r.dofs,
+        r.peak_rss.unwrap_or(0) as f64 / 1048576.0
+    );
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "quick")
+        || std::env::var("SPEED_ACCURACY_QUICK").is_ok_and(|v| v == "1");
+    let t0 = std::time::Instant::now();
+    println!(
+        "{:<22} {:>16} {:>9} {:>8} {:>5} {:>11} {:>10} {:>8} {:>6} {:>6} {:>5} {:>6} {:>7}",
+        "problem",
+        "integrator",
+        "dt",
+        "edge",
+        "reuse",
+        "outcome",
+        "error",
+        "wall_s",
+        "newton",
+        "cg",
+        "facts",
+        "dofs",
+        "rss_MiB"
+    );
+    let mut runs: Vec<Run> = Vec::new();
+    let push = |r: Run, runs: &mut Vec<Run>| {
+        report(&r);
+        runs.push(r);
+    };
+    let qs = Integrator::QuasiStatic;
+    let be = Integrator::BackwardEuler;
+
+    // Roll-up to a circle: quasi-static increments, mesh, reuse; backward Euler settling.
+    let ns: &[f64] = if quick {
+        &[20.0]
+    } else {
+        &[10.0, 20.0, 30.0, 40.0]
+    };
+    for &n in ns {
+        for dt in [0.25, 0.125] {
+            for reuse in [true, false] {
+                let r = rollup::run(TAU, &cfg(qs, dt, rollup::LENGTH / n, reuse));
+                push(r, &mut runs);
+            }
+        }
+    }
+    if !quick {
+        for integ in [be, Integrator::NEWMARK_DAMPED] {
+            let r = rollup::run(TAU, &cfg(integ, 1.0 / 30.0, rollup::LENGTH / 20.0, true));
+            push(r, &mut runs);
+        }
+    }
+
+    // Cantilevers.
+    let loads: &[cantilever::Load] = if quick {
+        &[cantilever::Load::Weight(5.0)]
+    } else {
+        &[
+            cantilever::Load::Weight(1.0),
+            cantilever::Load::Weight(5.0),
+            cantilever::Load::Weight(10.0),
+            cantilever::Load::Tip(1.0),
+            cantilever::Load::Tip(4.0),
+            cantilever::Load::Tip(10.0),
+        ]
+    };
+    let ns: &[f64] = if quick { &[16.0] } else { &[8.0, 16.0, 32.0] };
+    for &load in loads {
+        let l = cantilever::length(load);
+        for &n in ns {
+            for dt in [1.0, 0.25] {
+                for reuse in [true, false] {
+                    if !reuse && dt == 1.0 {
+                        continue;
+                    }
+                    push(cantilever::run(load, &cfg(qs, dt, l / n, reuse)), &mut runs);
+                }
+            }
+        }
+        if !quick {
+            let c = cfg(be, 1.0 / 30.0, l / 16.0, true);
+            push(cantilever::run(load, &c), &mut runs);
+        }
+    }
+
+    // A single crease to 90°: each integrator's equilibrium angle and settling time.
+    let edges: &[f64] = if quick { &[0.01] } else { &[0.02, 0.01, 0.005] };
+    let dts: &[f64] = if quick {
+        &[1.0 / 60.0]
+    } else {
+        &[1.0 / 15.0, 1.0 / 30.0, 1.0 / 60.0, 1.0 / 120.0]
+    };
+    for &edge in edges {
+        for &dt in dts {
+            for integ in [qs, be, Integrator::NEWMARK, Integrator::NEWMARK_DAMPED] {
+                push(crease::run(90.0, &cfg(integ, dt, edge, true)), &mut runs);
+            }
+            if edge == 0.01 {
+                push(crease::run(90.0, &cfg(be, dt, edge, false)), &mut runs);
+            }
+        }
+    }
+
+    // The swing: implicit methods over the horizon; explicit ones, for the stability map,
+    // over at most 4000 steps.
+    let edges: &[f64] = if quick { &[0.01] } else { &[0.02, 0.01] };
+    let dts: &[f64] = if quick {
+        &[0.01]
+    } else {
+        &[
+            1.0 / 25.0,
+            1.0 / 50.0,
+            1.0 / 100.0,
+            1.0 / 200.0,
+            1.0 / 400.0,
+        ]
+    };
+    let dt_ref = dts.iter().copied().fold(f64::INFINITY, f64::min) / 16.0;
+    let fine_edge = edges.iter().copied().fold(f64::INFINITY, f64::min) / 4.0;
+    let fine = swing::reference(fine_edge, dt_ref, swing::HORIZON);
+    let explicit_dts = [1e-6, 4e-6, 1.6e-5, 6.4e-5, 2.56e-4, 1e-3];
+    for &edge in edges {
+        let same = swing::reference(edge, dt_ref, swing::HORIZON);
+        for &dt in dts {
+            for integ in [be, Integrator::NEWMARK, Integrator::NEWMARK_DAMPED] {
+                let r = swing::run(&cfg(integ, dt, edge, true), swing::HORIZON, &same, &fine);
+                push(r, &mut runs);
+            }
+        }
+        if !quick {
+            for &dt in &explicit_dts {
+                for integ in [Integrator::ExplicitEuler, Integrator::SymplecticEuler] {
+                    let horizon = swing::HORIZON.min(4000.0 * dt);
+                    let mut r = swing::run(&cfg(integ, dt, edge, true), horizon, &same, &fine);
+                    r.problem = "swing-explicit".into();
+                    push(r, &mut runs);
+                }
+            }
+        }
+    }
+    let total = t0.elapsed().as_secs_f64();
+    println!("{} runs in {total:.0} s", runs.len());
+
+    let headlines = headlines(&runs);
+    for h in &headlines {
+        println!("{h}");
+    }
+    write_results(&runs, &headlines, total, quick);
+    match load_font() {
+        Some(()) => {
+            if let Err(e) = charts(&runs) {
+                eprintln!("charts: {e}");
+            }
+        }
+        None => eprintln!("no TrueType font found: charts skipped (set SPEED_ACCURACY_FONT)"),
+    }
+}
+
+/// Problems in the order they ran.
+fn problems(runs: &[Run]) -> Vec<String> {
+    let mut p: Vec<String> = Vec::new();
+    for r in runs {
+        if !p.contains(&r.problem) {
+            p.push(r.problem.clone());
+        }
+    }
+    p
+}
+
+fn usable(r: &Run) -> bool {
+    matches!(r.outcome, Outcome::Stable) && r.error.is_finite()
+}
+
+/// For each problem, the fastest configuration within 1 % error.
+fn headlines(runs: &[Run]) -> Vec<String> {
+    problems(runs)
+        .iter()
+        .filter(|p| p.as_str() != "swing-explicit")
+        .map(|p| {
+            let best = runs
+                .iter()
+                .filter(|r| &r.problem == p && usable(r) && r.error < 0.01)
+                .min_by(|a, b| a.wall_seconds.total_cmp(&b.wall_seconds));
+            match best {
+                Some(r) => format!(
+                    "{p}: fastest within 1 %: {} dt {:.4} edge {:.4} reuse {}, error {:.2} %, {:.3} s",
+                    r.config.integrator.name(),
+                    r.config.dt,
+                    r.config.edge_length,
+                    r.config.reuse,
+                    100.0 * r.error,
+                    r.wall_seconds
+                ),
+                None => {
+                    let least = runs
+                        .iter()
+                        .filter(|r| &r.problem == p && usable(r))
+                        .map(|r| r.error)
+                        .fold(f64::INFINITY, f64::min);
+                    format!("{p}: no configuration within 1 % (least error {:.2} %)", 100.0 * least)
+                }
+            }
+        })
+        .collect()
+}
+
+fn machine() -> (String, String) {
+    let commit = std::process::Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .output()
+        .ok()
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .unwrap_or_default();
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_default();
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    (commit.trim().to_string(), format!("{cpu}, {cores} cores"))
+}
+
+fn write_results(runs: &[Run], headlines: &[String], total: f64, quick: bool) {
+    let (commit, cpu) = machine();
+    let mut csv = String::from(
+        "problem,integrator,dt,edge_length,reuse,outcome,error,wall_s,steps,newton,cg,factorizations,rejected,dofs,vertices,peak_rss_bytes,errors\n",
+    );
+    let mut rows = Vec::new();
+    for r in runs {
+        let errs: Vec<String> = r
+            .errors
+            .iter()
+            .map(|(n, e)| format!("{n}={e:.6e}"))
+            .collect();
+        let _ = writeln!(
+            csv,
+            "{},{},{:.6e},{:.6e},{},{},{:.6e},{:.4},{},{},{},{},{},{},{},{},{}",
+            r.problem,
+            r.config.integrator.name(),
+            r.config.dt,
+            r.config.edge_length,
+            r.config.reuse,
+            r.outcome.name(),
+            r.error,
+            r.wall_seconds,
+            r.steps,
+            r.newton,
+            r.cg,
+            r.factorizations,
+            r.rejected,
+            r.dofs,
+            r.vertices,
+            r.peak_rss.unwrap_or(0),
+            errs.join(";")
+        );
+        let num = |x: f64| {
+            if x.is_finite() {
+                format!("{x:.6e}")
+            } else {
+                "null".into()
+            }
+        };
+        let errs: Vec<String> = r
+            .errors
+            .iter()
+            .map(|(n, e)| format!("\"{n}\":{}", num(*e)))
+            .collect();
+        rows.push(format!(
+            "{{\"problem\":\"{}\",\"integrator\":\"{}\",\"dt\":{},\"edge_length\":{},\"reuse\":{},\"outcome\":\"{}\",\"error\":{},\"errors\":{{{}}},\"wall_s\":{:.4},\"steps\":{},\"newton\":{},\"cg\":{},\"factorizations\":{},\"rejected\":{},\"dofs\":{},\"peak_rss_bytes\":{}}}",
+            r.problem,
+            r.config.integrator.name(),
+            num(r.config.dt),
+            num(r.config.edge_length),
+            r.config.reuse,
+            r.outcome.name(),
+            num(r.error),
+            errs.join(","),
+            r.wall_seconds,
+            r.steps,
+            r.newton,
+            r.cg,
+            r.factorizations,
+            r.rejected,
+            r.dofs,
+            r.peak_rss.map_or("null".into(), |b| b.to_string())
+        ));
+    }
+    let heads: Vec<String> = headlines
+        .iter()
+        .map(|h| format!("\"{}\"", h.replace('"', "'")))
+        .collect();
+    let json = format!(
+        "{{\"bench\":\"speed_accuracy\",\"commit\":\"{commit}\",\"cpu\":\"{}\",\"quick\":{quick},\"total_s\":{total:.1},\"peak_memory\":\"VmHWM of the process after resetting it per run (clear_refs)\",\"headlines\":[{}],\"rows\":[{}]}}\n",
+        cpu.replace('"', "'"),
+        heads.join(","),
+        rows.join(",\n")
+    );
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../bench/results");
+    let suffix = if quick { "_quick" } else { "" };
+    if std::fs::create_dir_all(dir).is_ok() {
+        let _ = std::fs::write(format!("{dir}/speed_accuracy{suffix}.csv"), csv);
+        let _ = std::fs::write(format!("{dir}/speed_accuracy{suffix}.json"), json);
+    }
+}
+
+fn load_font() -> Option<()> {
+    let path = std::env::var("SPEED_ACCURACY_FONT")
+        .unwrap_or_else(|_| "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf".into());
+    let bytes: &'static [u8] = Box::leak(std::fs::read(path).ok()?.into_boxed_slice());
+    plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).ok()
+}
+
+const W: u32 = 800;
+const H: u32 = 500;
+
+/// Draws into an RGB buffer with `draw`, then writes it as a PNG.
+fn png(
+    name: &str,
+    draw: impl FnOnce(DrawingArea<BitMapBackend, plotters::coord::Shift>) -> Result<(), String>,
+) -> Result<(), String> {
+    let mut buf = vec![0u8; (W * H * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (W, H)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        draw(root.clone())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../bench/charts");
+    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    let file = std::fs::File::create(format!("{dir}/{name}.png")).map_err(|e| e.to_string())?;
+    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), W, H);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    let mut w = enc.write_header().map_err(|e| e.to_string())?;
+    w.write_image_data(&buf).map_err(|e| e.to_string())
+}
+
+fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = v
+        .filter(|x| x.is_finite() && *x > 0.0)
+        .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
+    if lo.is_finite() {
+        (lo / 1.5, hi * 1.5)
+    } else {
+        (1e-3, 1.0)
+    }
+}
+
+fn charts(runs: &[Run]) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    for p in problems(runs)
+        .iter()
+        .filter(|p| p.as_str() != "swing-explicit")
+    {
+        let rs: Vec<&Run> = runs
+            .iter()
+            .filter(|r| &r.problem == p && usable(r))
+            .collect();
+        let (x0, x1) = bounds(rs.iter().map(|r| r.wall_seconds));
+        let (y0, y1) = bounds(rs.iter().map(|r| r.error.max(1e-6)));
+        // The Pareto front: no other run both faster and more accurate.
+        let mut front: Vec<&Run> = rs
+            .iter()
+            .copied()
+            .filter(|r| {
+                !rs.iter().any(|o| {
+                    o.wall_seconds <= r.wall_seconds
+                        && o.error <= r.error
+                        && (o.wall_seconds < r.wall_seconds || o.error < r.error)
+                })
+            })
+            .collect();
+        front.sort_by(|a, b| a.wall_seconds.total_cmp(&b.wall_seconds));
+        png(&format!("pareto-{p}"), |root| {
+            let mut c = ChartBuilder::on(&root)
+                .caption(format!("{p}: error against wall time"), ("sans-serif", 22))
+                .margin(10)
+                .x_label_area_size(40)
+                .y_label_area_size(60)
+                .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+                .map_err(e)?;
+            c.configure_mesh()
+                .x_label_formatter(&|v| format!("{v:.1e}"))
+                .y_label_formatter(&|v| format!("{v:.0e}"))
+                .x_desc("wall time (s)")
+                .y_desc("relative error")
+                .draw()
+                .map_err(e)?;
+            c.draw_series(LineSeries::new(
+                front.iter().map(|r| (r.wall_seconds, r.error.max(1e-6))),
+                BLACK.stroke_width(2),
+            ))
+            .map_err(e)?
+            .label("Pareto front")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+            c.draw_series(LineSeries::new(
+                [(x0, 0.01), (x1, 0.01)],
+                RGBColor(150, 150, 150),
+            ))
+            .map_err(e)?
+            .label("1 %")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(150, 150, 150)));
+            for integ in INTEGRATORS {
+                let pts: Vec<&&Run> = rs.iter().filter(|r| r.config.integrator == integ).collect();
+                if pts.is_empty() {
+                    continue;
+                }
+                let col = colour(integ);
+                c.draw_series(pts.iter().map(|r| {
+                    let at = (r.wall_seconds, r.error.max(1e-6));
+                    if r.config.reuse {
+                        Circle::new(at, 4, col.filled()).into_dyn()
+                    } else {
+                        Circle::new(at, 4, col.stroke_width(1)).into_dyn()
+                    }
+                }))
+                .map_err(e)?
+                .label(format!("{} (hollow: no reuse)", integ.name()))
+                .legend(move |(x, y)| Circle::new((x + 10, y), 4, col.filled()));
+            }
+            c.configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .position(SeriesLabelPosition::UpperRight)
+                .draw()
+                .map_err(e)?;
+            Ok(())
+        })?;
+    }
+
+    // Stability map on the swing: dt against edge length, one panel per integrator.
+    let swing: Vec<&Run> = runs
+        .iter()
+        .filter(|r| r.problem.starts_with("swing"))
+        .collect();
+    png("stability", |root| {
+        let (top, bottom) = root.split_vertically(H - 28);
+        let panels = top.split_evenly((1, 5));
+        let (x0, x1) = bounds(swing.iter().map(|r| r.config.dt));
+        let (y0, y1) = bounds(swing.iter().map(|r| r.config.edge_length));
+        for (panel, integ) in panels.iter().zip([
+            Integrator::BackwardEuler,
+            Integrator::NEWMARK,
+            Integrator::NEWMARK_DAMPED,
+            Integrator::ExplicitEuler,
+            Integrator::SymplecticEuler,
+        ]) {
+            let mut c = ChartBuilder::on(panel)
+                .caption(integ.name(), ("sans-serif", 16))
+                .margin(6)
+                .x_label_area_size(30)
+                .y_label_area_size(40)
+                .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+                .map_err(e)?;
+            c.configure_mesh()
+                .x_labels(3)
+                .y_labels(4)
+                .x_label_formatter(&|v| format!("{v:.0e}"))
+                .y_label_formatter(&|v| format!("{v:.3}"))
+                .x_desc("dt (s)")
+                .y_desc("edge (m)")
+                .label_style(("sans-serif", 11))
+                .draw()
+                .map_err(e)?;
+            c.draw_series(
+                swing
+                    .iter()
+                    .filter(|r| r.config.integrator == integ)
+                    .map(|r| {
+                        let col = match r.outcome {
+                            Outcome::Stable => RGBColor(0, 158, 115),
+                            Outcome::Diverged(_) => RGBColor(213, 0, 0),
+                            _ => RGBColor(0, 90, 200),
+                        };
+                        let at = (r.config.dt, r.config.edge_length);
+                        match r.outcome {
+                            Outcome::Diverged(_) => {
+                                Cross::new(at, 6, col.stroke_width(2)).into_dyn()
+                            }
+                            Outcome::Stable => Circle::new(at, 6, col.filled()).into_dyn(),
+                            _ => TriangleMarker::new(at, 7, col.filled()).into_dyn(),
+                        }
+                    }),
+            )
+            .map_err(e)?;
+        }
+        bottom.draw(&Text::new(
+            "swing, 0.8 s (explicit: at most 4000 steps)   green dot: stable   red cross: diverged   blue triangle: too damped (amplitude < 1/2)",
+            (10, 6),
+            ("sans-serif", 13),
+        ))
+        .map_err(e)?;
+        Ok(())
+    })?;
+
+    // Accuracy against degrees of freedom: the least error per problem and mesh.
+    png("accuracy-vs-dofs", |root| {
+        let ps: Vec<String> = problems(runs)
+            .into_iter()
+            .filter(|p| p != "swing-explicit")
+            .collect();
+        let rs: Vec<&Run> = runs
+            .iter()
+            .filter(|r| usable(r) && ps.contains(&r.problem))
+            .collect();
+        let (x0, x1) = bounds(rs.iter().map(|r| r.dofs as f64));
+        let (y0, y1) = bounds(rs.iter().map(|r| r.error.max(1e-6)));
+        let mut c = ChartBuilder::on(&root)
+            .caption("least error against degrees of freedom", ("sans-serif", 22))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
+            .map_err(e)?;
+        c.configure_mesh()
+            .x_label_formatter(&|v| format!("{v:.0}"))
+            .y_label_formatter(&|v| format!("{v:.0e}"))
+            .x_desc("degrees of freedom")
+            .y_desc("relative error")
+            .draw()
+            .map_err(e)?;
+        for (i, p) in ps.iter().enumerate() {
+            let mut pts: Vec<(f64, f64)> = Vec::new();
+            for r in rs.iter().filter(|r| &r.problem == p) {
+                let x = r.dofs as f64;
+                let y = r.error.max(1e-6);
+                match pts.iter_mut().find(|q| q.0 == x) {
+                    Some(q) => q.1 = q.1.min(y),
+                    None => pts.push((x, y)),
+                }
+            }
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let col = Palette99::pick(i).to_rgba();
+            c.draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
+                .map_err(e)?
+                .label(p.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));
+            c.draw_series(pts.iter().map(|&q| Circle::new(q, 3, col.filled())))
+                .map_err(e)?;
+        }
+        c.draw_series(LineSeries::new(
+            [(x0, 0.01), (x1, 0.01)],
+            RGBColor(150, 150, 150),
+        ))
+        .map_err(e)?;
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::LowerLeft)
+            .label_font(("sans-serif", 12))
+            .draw()
+            .map_err(e)?;
+        Ok(())
+    })
+}
