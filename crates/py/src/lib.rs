@@ -1,29 +1,56 @@
-//! Python bindings of shellfold (module `shellfold._shellfold`, built by maturin).
+//! Python bindings of shellfold: the native module `shellfold._shellfold`, built by maturin.
 //!
-//! For now the module exposes the sheet mesher; the simulation classes come with the engine.
+//! The Python package `shellfold` (in `python/shellfold`) re-exports these classes and adds
+//! `run_script`, which calls [`run_cli`] (the `shellfold` command line as a library). Every
+//! array that goes to Python is a fresh copy; every array that comes in is checked for shape,
+//! dtype and finiteness before it reaches the engine, so no Rust panic crosses the boundary
+//! (a panic would be a bug; long calls still catch one and raise `SimulationError`).
 
-use fold_mesh::{Mesh, Resolution};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-/// Flat mesh as (material coordinates, faces).
-type FlatMesh = (Vec<[f64; 2]>, Vec<[u32; 3]>);
+mod arrays;
+mod errors;
+mod material;
+mod sheet;
 
-/// Material coordinates (N×2) and counter-clockwise faces (M×3) of a `width × height`
-/// rectangle, minimal when `edge_length` is None, else near-equilateral at that length.
+pub use errors::SimulationError;
+pub use material::Material;
+pub use sheet::Sheet;
+
+/// Runs the `shellfold` command line with `args` (without the program name), with the GIL
+/// released: returns `(exit status, stdout, stderr)`. `shellfold.run_script` is built on it.
 #[pyfunction]
-#[pyo3(signature = (width, height, edge_length=None))]
-fn rectangle_mesh(width: f64, height: f64, edge_length: Option<f64>) -> PyResult<FlatMesh> {
-    let res = edge_length.map_or(Resolution::Minimal, Resolution::EdgeLength);
-    let mesh =
-        Mesh::rectangle(width, height, res).map_err(|e| PyValueError::new_err(e.to_string()))?;
-    let faces = mesh.triangles().iter().map(|t| t.map(|v| v.0)).collect();
-    Ok((mesh.uvs().to_vec(), faces))
+fn run_cli(py: Python<'_>, args: Vec<String>) -> PyResult<(u8, String, String)> {
+    let (status, out, err) = py.detach(|| {
+        errors::no_panic(|| {
+            let mut out = Vec::new();
+            let mut err = Vec::new();
+            let argv = std::iter::once("shellfold".to_string()).chain(args);
+            let status = shellfold_cli::run(argv, &mut out, &mut err);
+            (status, out, err)
+        })
+    })?;
+    Ok((
+        status,
+        String::from_utf8_lossy(&out).into_owned(),
+        String::from_utf8_lossy(&err).into_owned(),
+    ))
 }
 
 /// The native part of the `shellfold` package.
 #[pymodule]
 fn _shellfold(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    m.add_function(wrap_pyfunction!(rectangle_mesh, m)?)?;
+    // The array conversions need numpy; importing it here turns a missing numpy into an
+    // ImportError instead of a panic on first use.
+    m.py().import("numpy")?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("SimulationError", m.py().get_type::<SimulationError>())?;
+    m.add_class::<Material>()?;
+    m.add_class::<Sheet>()?;
+    m.add_function(wrap_pyfunction!(run_cli, m)?)?;
+    m.add(
+        "MATERIAL_PRESETS",
+        pyo3::types::PyTuple::new(m.py(), shell_core::PRESET_NAMES)?,
+    )?;
     Ok(())
 }

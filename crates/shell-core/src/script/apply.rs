@@ -160,14 +160,20 @@ pub fn fold_lines(f: &FoldStep, w: f64, h: f64) -> Result<Vec<CreaseLine>, Strin
         .collect()
 }
 
-/// Steps for `duration` (stopping early at equilibrium when `until_rest`).
-fn run_for(
+/// Steps for `duration` at `dt` (the last step shorter, so that exactly `duration` passes),
+/// stopping early at equilibrium when `until_rest`: the loop of a script's fold and settle
+/// steps, public so that other drivers (Python) step exactly as scripts do. Returns whether
+/// it stopped at equilibrium.
+///
+/// # Errors
+/// The first failing step's [`SimError`], or `on_event`'s error (which stops the loop).
+pub fn run_for(
     sim: &mut Simulation,
     dt: f64,
     duration: f64,
     until_rest: bool,
     on_event: &mut impl FnMut(&Simulation, ScriptEvent) -> Result<(), SimError>,
-) -> Result<(), SimError> {
+) -> Result<bool, SimError> {
     let mut left = duration;
     while left > 1e-12 * dt.max(duration) {
         let h = dt.min(left);
@@ -175,59 +181,96 @@ fn run_for(
         on_event(sim, ScriptEvent::Stepped(&d))?;
         left -= h;
         if until_rest && sim.is_settled(&d) {
-            break;
+            return Ok(true);
         }
     }
-    Ok(())
+    Ok(false)
 }
 
 fn pin(sim: &mut Simulation, p: &PinSpec, w: f64, h: f64, on: bool) -> Result<(), SimError> {
-    let tol = 1e-9 * w.max(h);
+    let scale = w.max(h);
     if let Some(at) = &p.at {
-        for q in at {
-            let xy = resolve(q, w, h).map_err(SimError::Invalid)?;
-            let v = sim.add_vertex(xy)?;
-            let uv = sim.mesh().uv(v);
-            let sel = move |u: [f64; 2]| (u[0] - uv[0]).abs() <= tol && (u[1] - uv[1]).abs() <= tol;
-            if on {
-                sim.pin_where(sel);
-            } else {
-                sim.unpin_where(sel);
-            }
-        }
+        let xy = at
+            .iter()
+            .map(|q| resolve(q, w, h))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(SimError::Invalid)?;
+        pin_points(sim, &xy, scale, on)?;
     }
     if let Some(s) = &p.segment {
         let a = resolve(&s.from, w, h).map_err(SimError::Invalid)?;
         let b = resolve(&s.to, w, h).map_err(SimError::Invalid)?;
-        // Within a small fraction of the local mesh size of the segment.
-        let band = 1e-6 * w.max(h);
-        let sel = move |u: [f64; 2]| {
-            let d = [b[0] - a[0], b[1] - a[1]];
-            let l2 = d[0] * d[0] + d[1] * d[1];
-            let t = if l2 > 0.0 {
-                (((u[0] - a[0]) * d[0] + (u[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let c = [a[0] + t * d[0], a[1] + t * d[1]];
-            ((u[0] - c[0]).powi(2) + (u[1] - c[1]).powi(2)).sqrt() <= band
-        };
-        if on {
-            sim.pin_where(sel);
-        } else {
-            sim.unpin_where(sel);
-        }
+        pin_segment(sim, a, b, scale, on);
     }
     if let Some(r) = &p.region {
-        let (lo, hi) = (r.min, r.max);
-        let sel = move |u: [f64; 2]| {
-            u[0] >= lo[0] - tol && u[0] <= hi[0] + tol && u[1] >= lo[1] - tol && u[1] <= hi[1] + tol
-        };
-        if on {
-            sim.pin_where(sel);
-        } else {
-            sim.unpin_where(sel);
-        }
+        pin_region(sim, r.min, r.max, scale, on);
     }
     Ok(())
+}
+
+/// Pins (`on`) or releases the material points `points` as a script's `pin`/`unpin` with
+/// `at` does: each point becomes a vertex (or snaps to one), then every vertex within
+/// 10⁻⁹ `scale` of it (`scale`: the sheet's larger side) is pinned where it is now, or
+/// released. Returns how many vertices were selected.
+///
+/// # Errors
+/// [`SimError::Surgery`] for a point off the sheet or not finite (earlier points of the
+/// call stay done).
+pub fn pin_points(
+    sim: &mut Simulation,
+    points: &[[f64; 2]],
+    scale: f64,
+    on: bool,
+) -> Result<usize, SimError> {
+    let tol = 1e-9 * scale;
+    let mut k = 0;
+    for &xy in points {
+        let v = sim.add_vertex(xy)?;
+        let uv = sim.mesh().uv(v);
+        let sel = move |u: [f64; 2]| (u[0] - uv[0]).abs() <= tol && (u[1] - uv[1]).abs() <= tol;
+        k += if on {
+            sim.pin_where(sel)
+        } else {
+            sim.unpin_where(sel)
+        };
+    }
+    Ok(k)
+}
+
+/// Pins (`on`) or releases every vertex within 10⁻⁶ `scale` of the segment `a`–`b` of the
+/// flat sheet (a script's `segment`). Returns how many vertices were selected.
+pub fn pin_segment(sim: &mut Simulation, a: [f64; 2], b: [f64; 2], scale: f64, on: bool) -> usize {
+    // Within a small fraction of the local mesh size of the segment.
+    let band = 1e-6 * scale;
+    let sel = move |u: [f64; 2]| {
+        let d = [b[0] - a[0], b[1] - a[1]];
+        let l2 = d[0] * d[0] + d[1] * d[1];
+        let t = if l2 > 0.0 {
+            (((u[0] - a[0]) * d[0] + (u[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let c = [a[0] + t * d[0], a[1] + t * d[1]];
+        ((u[0] - c[0]).powi(2) + (u[1] - c[1]).powi(2)).sqrt() <= band
+    };
+    if on {
+        sim.pin_where(sel)
+    } else {
+        sim.unpin_where(sel)
+    }
+}
+
+/// Pins (`on`) or releases every vertex in the axis-aligned rectangle `lo`–`hi` of the flat
+/// sheet, boundary included within 10⁻⁹ `scale` (a script's `region`). Returns how many
+/// vertices were selected.
+pub fn pin_region(sim: &mut Simulation, lo: [f64; 2], hi: [f64; 2], scale: f64, on: bool) -> usize {
+    let tol = 1e-9 * scale;
+    let sel = move |u: [f64; 2]| {
+        u[0] >= lo[0] - tol && u[0] <= hi[0] + tol && u[1] >= lo[1] - tol && u[1] <= hi[1] + tol
+    };
+    if on {
+        sim.pin_where(sel)
+    } else {
+        sim.unpin_where(sel)
+    }
 }

@@ -7,8 +7,11 @@ mod parse;
 mod pattern;
 mod types;
 
-pub use apply::{apply, build, cut_all_folds, fold_lines, ScriptEvent};
-pub use parse::{parse_script, ScriptError};
+pub use apply::{
+    apply, build, cut_all_folds, fold_lines, pin_points, pin_region, pin_segment, run_for,
+    ScriptEvent,
+};
+pub use parse::{parse_script, resolve, ScriptError};
 pub use pattern::{pattern_script, PatternRun};
 pub use types::{
     CreaseSpec, FoldAllStep, FoldStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RampName,
