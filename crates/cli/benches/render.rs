@@ -8,6 +8,9 @@
 //! `bench/results/render.json` at the workspace root. With `SHELLFOLD_RENDER_PNG=path` it
 //! also saves the last frame there.
 
+#[path = "../../../bench/machine.rs"]
+mod machine;
+
 use std::time::Instant;
 
 use shellfold_cli::render::{save_png, Camera, Line, LineKind, Renderer, Scene, Style};
@@ -148,21 +151,8 @@ fn main() {
 
     let (run_plain, run_frames) = frames_overhead();
 
-    let commit = std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
-        .output()
-        .ok()
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .unwrap_or_default();
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|v| v.trim().to_string())
-        })
-        .unwrap_or_default();
+    let commit = machine::commit();
+    let cpu = machine::cpu();
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
     let json = serde_json::json!({
         "bench": "render",

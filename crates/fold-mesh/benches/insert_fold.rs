@@ -4,6 +4,9 @@
 //! `bench/results/insert_fold.json` (machine and commit included). The cost should follow the
 //! faces the fold crosses (about the square root of the face count), not the face count.
 
+#[path = "../../../bench/machine.rs"]
+mod machine;
+
 use std::time::Instant;
 
 use fold_mesh::{Crease, FoldId, InsertOptions, Mesh, Resolution};
@@ -74,20 +77,8 @@ fn main() {
             med / crossed as f64
         ));
     }
-    let commit = std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
-        .output()
-        .ok()
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .unwrap_or_default();
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_default();
+    let commit = machine::commit();
+    let cpu = machine::cpu();
     let json = format!(
         "{{\"bench\":\"insert_fold\",\"commit\":\"{}\",\"cpu\":\"{}\",\"rows\":[{}]}}\n",
         commit.trim(),

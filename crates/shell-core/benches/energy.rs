@@ -9,6 +9,9 @@
 //! scatters the gradient into a global vector and reads every Hessian entry (a stand-in for
 //! a solver's assembly). Each figure is the median of repeated passes over the mesh.
 
+#[path = "../../../bench/machine.rs"]
+mod machine;
+
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -224,22 +227,8 @@ fn main() {
     }
 
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../bench/results");
-    let commit = std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
-        .output()
-        .ok()
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .map(|s| s.trim().to_string())
-        .unwrap_or_default();
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .and_then(|l| l.split(':').nth(1))
-                .map(|s| s.trim().to_string())
-        })
-        .unwrap_or_default();
+    let commit = machine::commit();
+    let cpu = machine::cpu();
     let json_rows: Vec<String> = rows
         .iter()
         .map(|r| {

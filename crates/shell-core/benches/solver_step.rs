@@ -5,6 +5,9 @@
 //! `cargo bench -p shell-core --bench solver_step [-- max_vertices]` prints a table and writes
 //! `bench/results/solver_step.json`.
 
+#[path = "../../../bench/machine.rs"]
+mod machine;
+
 use std::time::Instant;
 
 use fold_mesh::{Crease, InsertOptions, Mesh, Resolution};
@@ -164,20 +167,8 @@ fn main() {
             }
         }
     }
-    let commit = std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
-        .output()
-        .ok()
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .unwrap_or_default();
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_default();
+    let commit = machine::commit();
+    let cpu = machine::cpu();
     let body: Vec<String> = rows
         .iter()
         .map(|r| {

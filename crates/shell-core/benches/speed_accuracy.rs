@@ -10,6 +10,9 @@
 //! subset. Charts need a TrueType font: DejaVu Sans from the system, or the file named by
 //! `SPEED_ACCURACY_FONT`; without one the charts are skipped.
 
+#[path = "../../../bench/machine.rs"]
+mod machine;
+
 use std::f64::consts::TAU;
 use std::fmt::Write as _;
 
@@ -268,20 +271,8 @@ fn headlines(runs: &[Run]) -> Vec<String> {
 }
 
 fn machine() -> (String, String) {
-    let commit = std::process::Command::new("git")
-        .args(["rev-parse", "--short", "HEAD"])
-        .output()
-        .ok()
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .unwrap_or_default();
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_default();
+    let commit = machine::commit();
+    let cpu = machine::cpu();
     let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
     (commit.trim().to_string(), format!("{cpu}, {cores} cores"))
 }

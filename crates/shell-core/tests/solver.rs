@@ -382,57 +382,10 @@ fn cantilever(n: usize) -> (f64, f64) {
     (-z / l, (l - (x - h)) / l)
 }
 
-/// The inextensible elastica under self-weight, by shooting: θ'' = −w (1 − σ) cos θ on
-/// [0, 1], θ(0) = 0, θ'(1) = 0. Returns (tip deflection, shortening) over L.
+/// The inextensible elastica under self-weight (no tip load): (tip deflection, shortening)
+/// over L. `tests/reference.rs` checks it against the published values.
 fn elastica(w: f64) -> (f64, f64) {
-    let n = 4000;
-    let shoot = |c: f64| -> (f64, f64, f64) {
-        // State (θ, θ', y, x) integrated by RK4.
-        let f = |s: f64, u: [f64; 4]| [u[1], -w * (1.0 - s) * u[0].cos(), u[0].sin(), u[0].cos()];
-        let h = 1.0 / n as f64;
-        let mut u = [0.0, c, 0.0, 0.0];
-        for k in 0..n {
-            let s = k as f64 * h;
-            let add = |a: [f64; 4], b: [f64; 4], t: f64| {
-                std::array::from_fn::<f64, 4, _>(|i| a[i] + t * b[i])
-            };
-            let k1 = f(s, u);
-            let k2 = f(s + h / 2.0, add(u, k1, h / 2.0));
-            let k3 = f(s + h / 2.0, add(u, k2, h / 2.0));
-            let k4 = f(s + h, add(u, k3, h));
-            u = std::array::from_fn(|i| {
-                u[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-            });
-        }
-        (u[1], u[2], 1.0 - u[3])
-    };
-    // θ'(1) is increasing in c; bisect on [0, 2w].
-    let (mut lo, mut hi) = (0.0, 2.0 * w + 1.0);
-    for _ in 0..80 {
-        let mid = 0.5 * (lo + hi);
-        if shoot(mid).0 > 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    let (_, d, s) = shoot(0.5 * (lo + hi));
-    (d, s)
-}
-
-#[test]
-fn elastica_reference_matches_the_published_values() {
-    for (w, d, s) in [
-        (1.0, 0.12347, 0.00875),
-        (5.0, 0.49591, 0.15334),
-        (10.0, 0.70020, 0.34365),
-    ] {
-        let (dd, ss) = elastica(w);
-        assert!(
-            (dd - d).abs() < 2e-5 && (ss - s).abs() < 2e-5,
-            "w = {w}: {dd}, {ss}"
-        );
-    }
+    shell_core::reference::elastica::elastica(w, 0.0)
 }
 
 #[test]

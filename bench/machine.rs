@@ -1,0 +1,26 @@
+//! What every benchmark records about where it ran: the commit and the CPU. Included by the
+//! bench targets of each crate (`#[path = ".../bench/machine.rs"] mod machine;`).
+
+/// The short hash of HEAD, or "" outside a git checkout.
+pub fn commit() -> String {
+    std::process::Command::new("git")
+        .args(["rev-parse", "--short", "HEAD"])
+        .output()
+        .ok()
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .map(|s| s.trim().to_string())
+        .unwrap_or_default()
+}
+
+/// The CPU's model name from /proc/cpuinfo, or "" where there is none.
+pub fn cpu() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|v| v.trim().to_string())
+        })
+        .unwrap_or_default()
+}
