@@ -71,16 +71,19 @@ const ASSETS: &[Expect] = &[
     Expect {
         file: "preliminary-base.toml",
         max_dev: 70.0,
-        mean_dev: 14.0,
-        why: "eight creases at one vertex: diagonals at 170° and midlines at 90° are not a rigid \
-              state of the vertex; the panels near it bend (measured at most 64°, at the centre)",
+        mean_dev: 12.0,
+        why: "the targets are a rigid state of the eight-crease vertex (midlines at 83.1° for \
+              diagonals at 170°, by loop closure), yet the sheet settles in a bent equilibrium, \
+              worst at the centre, and stays there 6 s longer (measured at most 65.6°): an \
+              open problem of the model, not contact",
     },
     Expect {
         file: "waterbomb-base.toml",
-        max_dev: 85.0,
-        mean_dev: 14.0,
-        why: "six creases at one vertex folding together from flat: the panels near the centre \
-              bend before the flat state is reached (measured at most 82°, at the centre)",
+        max_dev: 80.0,
+        mean_dev: 10.0,
+        why: "the targets are a rigid state of the six-crease vertex (midline at 165.9° for \
+              diagonals at 170°), yet the panels near the centre stay bent (measured at most \
+              77.6°): an open problem of the model, not contact",
     },
 ];
 
