@@ -356,6 +356,13 @@ impl Sheet {
     fn state_rows(x: &[Vec3]) -> impl ExactSizeIterator<Item = [f64; 3]> + '_ {
         x.iter().map(|p| [p.x, p.y, p.z])
     }
+
+    /// One (N, 3) float64 row per vertex from `value` (checked: dtype, shape, finite).
+    fn vertex_rows(&self, value: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<Vec3>> {
+        let n = self.sim.mesh().n_vertices();
+        let rows = float_rows::<3>(value, what, Some(n))?;
+        Ok(rows.into_iter().map(Vec3::from).collect())
+    }
 }
 
 #[pymethods]
@@ -582,9 +589,7 @@ impl Sheet {
 
     #[setter]
     fn set_positions(&mut self, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        let n = self.sim.mesh().n_vertices();
-        let x = float_rows::<3>(value, "positions", Some(n))?;
-        let x = x.into_iter().map(Vec3::from).collect();
+        let x = self.vertex_rows(value, "positions")?;
         let v = self.sim.state().v.clone();
         self.sim.set_state(x, v).map_err(|e| sim_error(&e))
     }
@@ -597,9 +602,7 @@ impl Sheet {
 
     #[setter]
     fn set_velocities(&mut self, value: &Bound<'_, PyAny>) -> PyResult<()> {
-        let n = self.sim.mesh().n_vertices();
-        let v = float_rows::<3>(value, "velocities", Some(n))?;
-        let v = v.into_iter().map(Vec3::from).collect();
+        let v = self.vertex_rows(value, "velocities")?;
         let x = self.sim.state().x.clone();
         self.sim.set_state(x, v).map_err(|e| sim_error(&e))
     }

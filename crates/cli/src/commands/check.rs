@@ -4,7 +4,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use shell_core::script::{cut_all_folds, Step};
+use shell_core::script::Step;
 
 use crate::CliError;
 
@@ -20,15 +20,13 @@ pub struct Args {
 /// # Errors
 /// [`CliError`] (bad input) naming the file, line and step of the first problem.
 pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
-    let super::Loaded {
-        name,
-        text: _,
-        script,
-        mut sim,
-    } = super::load_script(&args.script)?;
+    let (
+        super::Loaded {
+            name, script, sim, ..
+        },
+        folds,
+    ) = super::load_and_cut(&args.script)?;
     let (w, h) = (script.paper.width, script.paper.height);
-    let folds = cut_all_folds(&script, &mut sim)
-        .map_err(|(k, e)| CliError::bad_input(format!("{name}: step {}: {e}", k + 1)))?;
     let m = sim.mesh();
     let crease_edges = m.edges().filter(|&e| m.edge_kind(e).is_crease()).count();
     writeln!(

@@ -6,7 +6,6 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use fold_mesh::fold_format::{write_fold_file, ExportOptions};
-use shell_core::script::cut_all_folds;
 
 use crate::picture::FlatPattern;
 use crate::render::{save_png, DiagramStyle, RenderError, Renderer};
@@ -34,14 +33,7 @@ pub struct Args {
 /// [`CliError`] (bad input) naming the file, line and step of the first problem, or the
 /// output path when it cannot be written.
 pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
-    let super::Loaded {
-        name,
-        text: _,
-        script,
-        mut sim,
-    } = super::load_script(&args.script)?;
-    cut_all_folds(&script, &mut sim)
-        .map_err(|(k, e)| CliError::bad_input(format!("{name}: step {}: {e}", k + 1)))?;
+    let (super::Loaded { script, sim, .. }, _) = super::load_and_cut(&args.script)?;
     let title = args
         .script
         .file_stem()

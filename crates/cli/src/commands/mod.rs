@@ -12,7 +12,7 @@ pub mod sheet;
 
 use std::path::Path;
 
-use shell_core::script::{build, parse_script, pattern_script, PatternRun, Script};
+use shell_core::script::{build, cut_all_folds, parse_script, pattern_script, PatternRun, Script};
 use shell_core::Simulation;
 
 use crate::CliError;
@@ -32,6 +32,15 @@ pub(crate) struct Loaded {
 /// Reads, checks and builds a script.
 pub(crate) fn load_script(path: &Path) -> Result<Loaded, CliError> {
     load_input(path, None)
+}
+
+/// Reads, checks and builds a script and cuts the creases of every fold step without
+/// simulating (`check`, `crease`); returns it with the number of crease lines.
+pub(crate) fn load_and_cut(path: &Path) -> Result<(Loaded, usize), CliError> {
+    let mut l = load_script(path)?;
+    let n = cut_all_folds(&l.script, &mut l.sim)
+        .map_err(|(k, e)| CliError::bad_input(format!("{}: step {}: {e}", l.name, k + 1)))?;
+    Ok((l, n))
 }
 
 /// True for a FOLD crease pattern (by extension).

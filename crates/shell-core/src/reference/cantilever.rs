@@ -18,8 +18,8 @@
 
 use super::elastica::elastica;
 use super::{pin_where, rectangle, rel, Config, Meter, Outcome, Run, FREE_STRIP_STIFFNESS};
-use crate::{settle, Integrator, Material, ModelOptions, Schedule, ShellModel, State, Vec3};
 use crate::{step, Workspace};
+use crate::{Integrator, Material, ModelOptions, Schedule, ShellModel, State, Vec3};
 
 /// Simulated time a dynamic run may take to come to rest (s).
 pub const MAX_TIME: f64 = 6.0;
@@ -125,21 +125,9 @@ pub fn run(load: Load, config: &Config) -> Run {
     if outcome == Outcome::Stable {
         let max_time = if quasi { 5.0 } else { MAX_TIME };
         let dt = if quasi { 1.0 } else { config.dt };
-        match settle(
-            &params,
-            &mut model,
-            &mut state,
-            &pins,
-            &sched,
-            dt,
-            max_time,
-            &mut ws,
-            |_, d| meter.add(d),
-        ) {
-            Ok(r) if !r.settled => outcome = Outcome::Unsettled,
-            Ok(_) => {}
-            Err(e) => outcome = Outcome::Diverged(e.to_string()),
-        }
+        outcome = meter.settle(
+            &params, &mut model, &mut state, &pins, &sched, dt, max_time, &mut ws,
+        );
     }
     let z = tip.iter().map(|&v| state.x[v].z).sum::<f64>() / tip.len() as f64;
     let x = tip.iter().map(|&v| state.x[v].x).sum::<f64>() / tip.len() as f64;

@@ -160,6 +160,37 @@ impl Meter {
         self.rejected += d.rejected;
     }
 
+    /// Settles the loaded sheet (`integrate::settle`, counting its steps) and says how it
+    /// ended: stable, unsettled within `max_time`, or diverged.
+    #[allow(clippy::too_many_arguments)]
+    pub fn settle(
+        &mut self,
+        params: &SolverParams,
+        model: &mut crate::ShellModel,
+        state: &mut crate::State,
+        pins: &Pins,
+        sched: &crate::Schedule,
+        dt: f64,
+        max_time: f64,
+        ws: &mut crate::Workspace,
+    ) -> Outcome {
+        match crate::settle(
+            params,
+            model,
+            state,
+            pins,
+            sched,
+            dt,
+            max_time,
+            ws,
+            |_, d| self.add(d),
+        ) {
+            Ok(r) if !r.settled => Outcome::Unsettled,
+            Ok(_) => Outcome::Stable,
+            Err(e) => Outcome::Diverged(e.to_string()),
+        }
+    }
+
     /// The run's record; the headline error is the largest of `headline` among `errors`.
     #[allow(clippy::too_many_arguments)]
     pub fn finish(

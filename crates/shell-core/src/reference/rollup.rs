@@ -17,7 +17,7 @@
 
 use super::{pin_where, rectangle, rel, Config, Meter, Outcome, Run, FREE_STRIP_STIFFNESS};
 use crate::{
-    settle, step, Integrator, Material, ModelOptions, Schedule, ShellModel, State, Vec3, Workspace,
+    step, Integrator, Material, ModelOptions, Schedule, ShellModel, State, Vec3, Workspace,
 };
 
 /// Simulated time a dynamic run may take to come to rest (s).
@@ -99,21 +99,9 @@ pub fn run(phi: f64, config: &Config) -> Run {
         } else {
             (config.dt, MAX_TIME)
         };
-        match settle(
-            &params,
-            &mut model,
-            &mut state,
-            &pins,
-            &sched,
-            dt,
-            max_time,
-            &mut ws,
-            |_, d| meter.add(d),
-        ) {
-            Ok(r) if !r.settled => outcome = Outcome::Unsettled,
-            Ok(_) => {}
-            Err(e) => outcome = Outcome::Diverged(e.to_string()),
-        }
+        outcome = meter.settle(
+            &params, &mut model, &mut state, &pins, &sched, dt, max_time, &mut ws,
+        );
     }
     // The reaction moment as the work-conjugate of the end rotation, dM = dE/dφ, by a
     // central difference of quasi-static equilibria at φ ± δ from the settled state. (The
