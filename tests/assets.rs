@@ -1,12 +1,11 @@
 //! Every model in `assets/` folds: exit 0, no NaN, each crease ends near its target, and the
 //! recording reads back with every protobuf message decoding.
 //!
-//! "Near" is 2° where the targets are compatible. Some models ask for angles that paper can
-//! reach only by bending its panels (creases meeting at a vertex whose targets are
-//! consistent only when flat folded, a tapered pleat); there the elastic equilibrium is a
-//! compromise, and the bound stated with the asset is what it measured plus a margin. None
-//! of these limits comes from contact: there is no collision handling yet, so nothing
-//! stops a fold.
+//! "Near" is 2°, for every crease edge of every model: none of them is stopped by contact
+//! (there is no collision handling), so none needs a looser bound. Models whose targets paper
+//! could reach only by bending (a tail that needs the back flat-folded) were written with
+//! targets it can reach, and creases that would be cut into folded paper next to vertices
+//! are cut while the sheet is flat (see the comments in the assets).
 
 mod common;
 
@@ -21,71 +20,21 @@ fn asset(name: &str) -> PathBuf {
         .join(name)
 }
 
-struct Expect {
-    file: &'static str,
-    /// Largest |measured − target| over the crease edges, degrees.
-    max_dev: f64,
-    /// Largest mean |measured − target|, degrees.
-    mean_dev: f64,
-    /// Why the bound is above 2°.
-    why: &'static str,
-}
-
-const COMPATIBLE: &str = "targets compatible: the creases reach them";
-
-const ASSETS: &[Expect] = &[
-    Expect {
-        file: "valley-fold-in-half.toml",
-        max_dev: 2.0,
-        mean_dev: 0.5,
-        why: COMPATIBLE,
-    },
-    Expect {
-        file: "elephant.toml",
-        max_dev: 4.0,
-        mean_dev: 0.5,
-        why: "all within 2° but the last edge of each ear crease, at the outline, where the \
-              small boundary triangles bend (measured 156.4° of 160°)",
-    },
-    Expect {
-        file: "curled-sheet.toml",
-        max_dev: 2.0,
-        mean_dev: 0.5,
-        why: COMPATIBLE,
-    },
-    Expect {
-        file: "apple.toml",
-        max_dev: 10.0,
-        mean_dev: 2.0,
-        why: "the pleat's two creases are not parallel, so the panels bend into the bowl and \
-              hold them back (measured at most 7.7°)",
-    },
-    Expect {
-        file: "dog.toml",
-        max_dev: 50.0,
-        mean_dev: 8.0,
-        why: "the double fold of the tail and the reverse fold of the head meet the back at \
-              vertices whose targets agree only when flat folded; panels bend (measured at most \
-              46°, near the tail's vertex)",
-    },
-    Expect {
-        file: "preliminary-base.toml",
-        max_dev: 70.0,
-        mean_dev: 12.0,
-        why: "the targets are a rigid state of the eight-crease vertex (midlines at 83.1° for \
-              diagonals at 170°, by loop closure), yet the sheet settles in a bent equilibrium, \
-              worst at the centre, and stays there 6 s longer (measured at most 65.6°): an \
-              open problem of the model, not contact",
-    },
-    Expect {
-        file: "waterbomb-base.toml",
-        max_dev: 80.0,
-        mean_dev: 10.0,
-        why: "the targets are a rigid state of the six-crease vertex (midline at 165.9° for \
-              diagonals at 170°), yet the panels near the centre stay bent (measured at most \
-              77.6°): an open problem of the model, not contact",
-    },
+/// Every model, by file name: the test fails when `assets/` has one more or one less.
+const ASSETS: &[&str] = &[
+    "apple.toml",
+    "curled-sheet.toml",
+    "dog.toml",
+    "elephant.toml",
+    "preliminary-base.toml",
+    "valley-fold-in-half.toml",
+    "waterbomb-base.toml",
 ];
+
+/// Largest |measured − target| of any crease edge, degrees.
+const MAX_DEV: f64 = 2.0;
+/// Largest mean |measured − target| over a model's crease edges, degrees.
+const MEAN_DEV: f64 = 0.5;
 
 fn run(args: &[&str]) -> (u8, String) {
     let mut out = Vec::new();
@@ -153,7 +102,7 @@ fn every_asset_folds_to_its_targets_and_records_a_readable_mcap() {
         .filter(|f| f.ends_with(".toml") || f.ends_with(".json"))
         .collect();
     files.sort();
-    let mut listed: Vec<String> = ASSETS.iter().map(|a| a.file.to_string()).collect();
+    let mut listed: Vec<String> = ASSETS.iter().map(|a| a.to_string()).collect();
     listed.sort();
     assert_eq!(files, listed, "assets/ and the table differ");
     // One batch run, as a user would: all assets in parallel.
@@ -169,7 +118,7 @@ fn every_asset_folds_to_its_targets_and_records_a_readable_mcap() {
     assert_eq!(code, 0, "{err}");
     let mut report = String::new();
     for a in ASSETS {
-        let stem = a.file.trim_end_matches(".toml");
+        let stem = a.trim_end_matches(".toml");
         let obj = std::fs::read_to_string(dir.join(format!("{stem}.obj"))).unwrap();
         assert!(
             !obj.contains("NaN") && !obj.contains("inf"),
@@ -177,16 +126,12 @@ fn every_asset_folds_to_its_targets_and_records_a_readable_mcap() {
         );
         let (max, mean, n) = crease_deviation(&dir.join(format!("{stem}.fold")));
         report.push_str(&format!(
-            "{stem}: {n} crease edges, max {max:.2}°, mean {mean:.2}° ({})\n",
-            a.why
+            "{stem}: {n} crease edges, max {max:.2}°, mean {mean:.2}°\n"
         ));
         assert!(n > 0, "{stem}: no creases");
         assert!(
-            max <= a.max_dev && mean <= a.mean_dev,
-            "{stem}: crease deviation max {max:.2}° (bound {}), mean {mean:.2}° (bound {}): {}",
-            a.max_dev,
-            a.mean_dev,
-            a.why
+            max <= MAX_DEV && mean <= MEAN_DEV,
+            "{stem}: crease deviation max {max:.2}° (bound {MAX_DEV}), mean {mean:.2}° (bound {MEAN_DEV})"
         );
         let count = decode_all(&dir.join(format!("{stem}.mcap")));
         for topic in [

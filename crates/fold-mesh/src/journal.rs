@@ -12,6 +12,7 @@ pub(crate) enum Undo {
     VertexHe(u32, HalfedgeId),
     FaceHe(u32, HalfedgeId),
     Kind(u32, EdgeKind),
+    Uv(u32, [f64; 2]),
 }
 
 #[derive(Clone, Debug)]
@@ -54,6 +55,7 @@ impl Mesh {
                 Undo::VertexHe(v, x) => self.v_he[v as usize] = x,
                 Undo::FaceHe(f, x) => self.f_he[f as usize] = x,
                 Undo::Kind(e, x) => self.e_kind[e as usize] = x,
+                Undo::Uv(v, x) => self.uv[v as usize] = x,
             }
         }
         self.uv.truncate(j.nv);
@@ -110,5 +112,11 @@ impl Mesh {
         let old = self.e_kind[e.idx()];
         self.log(|j| j.ne, e.idx(), || Undo::Kind(e.0, old));
         self.e_kind[e.idx()] = k;
+    }
+
+    pub(crate) fn set_uv(&mut self, v: VertexId, p: [f64; 2]) {
+        let old = self.uv[v.idx()];
+        self.log(|j| j.nv, v.idx(), || Undo::Uv(v.0, old));
+        self.uv[v.idx()] = p;
     }
 }

@@ -8,7 +8,8 @@
 //! - [`Mesh`]: a manifold triangle mesh with boundary, half-edge based, with Copy handles
 //!   ([`VertexId`], [`EdgeId`], [`FaceId`]) that stay valid across mutation.
 //! - Sheets: [`Mesh::rectangle`], [`Mesh::polygon`], [`Mesh::from_triangles`].
-//! - Primitives: [`Mesh::split_edge`], [`Mesh::split_face`], [`Mesh::flip`]; composed:
+//! - Primitives: [`Mesh::split_edge`], [`Mesh::split_face`], [`Mesh::flip`],
+//!   [`Mesh::move_vertex`]; composed:
 //!   [`Mesh::insert_segment`] (a fold line) and [`Mesh::make_delaunay`].
 //! - [`Mesh::validate`] checks every invariant; tests run it after each operation.
 //! - [`Mesh::hinges`]: the interior edges with their faces, for the bending energy.
@@ -35,7 +36,7 @@ pub use handles::{EdgeId, FaceId, FoldId, HalfedgeId, VertexId};
 pub use hinge::Hinge;
 pub use kind::{Assignment, Crease, EdgeKind};
 pub use mesh::{Mesh, Outgoing};
-pub use ops::{FlipFilter, InsertOptions, Insertion, Location};
+pub use ops::{FlipFilter, InsertOptions, Insertion, Location, MoveFilter};
 pub use sheet::Resolution;
 pub use transfer::{NewVertex, Transfer};
 pub use triangulate::ear_clip;

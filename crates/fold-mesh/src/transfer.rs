@@ -3,9 +3,9 @@
 
 use crate::{EdgeId, FaceId, VertexId};
 
-/// A vertex created by a mutation, as a weighted combination of vertices that existed before
-/// it. Weights are barycentric in material space and sum to one; apply the same weights to
-/// world positions or velocities.
+/// A vertex created (or moved) by a mutation, as a weighted combination of vertices as they
+/// were before it. Weights are barycentric in material space and sum to one; apply the same
+/// weights to world positions or velocities. A moved vertex may be one of its own sources.
 #[derive(Clone, Debug, PartialEq)]
 pub struct NewVertex {
     /// The new vertex.
@@ -20,8 +20,12 @@ pub struct NewVertex {
 /// `new_vertices` in order.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Transfer {
-    /// Created vertices, in creation order.
+    /// Created vertices, and moved ones (which keep their handle), in the order it happened.
     pub new_vertices: Vec<NewVertex>,
+    /// Vertices that moved in material space (a fold line snapping a near vertex onto
+    /// itself); each also has its entry in `new_vertices`. Every edge at such a vertex has a
+    /// new length and, for a simulation, a new hinge.
+    pub moved_vertices: Vec<VertexId>,
     /// `(old, new)`: edge `old` was split; it keeps the piece at its first vertex and `new` is
     /// the other piece. Both inherit the old edge's kind and (for a simulation) its rest angle.
     pub split_edges: Vec<(EdgeId, EdgeId)>,
@@ -37,6 +41,7 @@ impl Transfer {
     /// Appends another record after this one.
     pub fn extend(&mut self, other: Transfer) {
         self.new_vertices.extend(other.new_vertices);
+        self.moved_vertices.extend(other.moved_vertices);
         self.split_edges.extend(other.split_edges);
         self.new_edges.extend(other.new_edges);
         self.flipped_edges.extend(other.flipped_edges);
@@ -44,7 +49,8 @@ impl Transfer {
     }
 
     /// Carries a per-vertex attribute (positions, velocities, …) across the recorded surgery:
-    /// `values` held one entry per old vertex; afterwards it holds one per vertex.
+    /// `values` held one entry per old vertex; afterwards it holds one per vertex (moved
+    /// vertices are overwritten in place).
     ///
     /// `lerp(acc, x, w)` must return `acc + w·x` for the attribute's type.
     pub fn apply_to_vertices<T: Clone>(

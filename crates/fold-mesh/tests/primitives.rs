@@ -415,10 +415,11 @@ fn segment_leaving_a_non_convex_sheet_is_an_error() {
     m.validate().unwrap();
 }
 
-fn fold_star(delaunay: bool) -> Mesh {
+fn fold_star(delaunay: bool, move_rel: f64) -> Mesh {
     let mut m = Mesh::rectangle(1.0, 1.0, Resolution::EdgeLength(0.05)).unwrap();
     let o = InsertOptions {
         delaunay,
+        move_rel,
         ..InsertOptions::default()
     };
     let lines = [
@@ -438,28 +439,62 @@ fn fold_star(delaunay: bool) -> Mesh {
 
 #[test]
 fn delaunay_flips_remove_slivers_after_many_folds() {
-    let m = fold_star(true);
+    let worst = |m: &Mesh| m.faces().map(|f| min_angle(m, f)).fold(180.0, f64::min);
+    let m = fold_star(true, 0.0);
     let plain_bad = m
         .edges()
         .filter(|&e| m.wants_flip(e) && m.can_flip(e))
         .count();
     assert_eq!(plain_bad, 0, "edges left that violate constrained Delaunay");
-    let worst = m.faces().map(|f| min_angle(&m, f)).fold(180.0, f64::min);
-    let raw = fold_star(false);
-    let worst_raw = raw
-        .faces()
-        .map(|f| min_angle(&raw, f))
-        .fold(180.0, f64::min);
+    let (flips, raw) = (worst(&m), worst(&fold_star(false, 0.0)));
     // Constrained Delaunay is optimal for the smallest angle given the crease vertices; what
     // remains comes from creases passing just outside the snap tolerance of a vertex.
-    eprintln!("smallest angle after five folds: {worst:.2}° with flips, {worst_raw:.2}° without");
+    eprintln!("smallest angle after five folds: {flips:.2}° with flips, {raw:.2}° without");
+    assert!(flips > 2.0, "smallest angle {flips} (without flips {raw})");
     assert!(
-        worst > 2.0,
-        "smallest angle {worst} (without flips {worst_raw})"
+        flips > 2.0 * raw,
+        "flips improved the smallest angle only from {raw} to {flips}"
     );
+}
+
+/// Regression: creases passing a vertex just outside the snap tolerance left slivers (3.3° at
+/// the centre of the preliminary base asset) whose hinges took part of the fold.
+#[test]
+fn preliminary_base_leaves_no_slivers_at_its_centre() {
+    let fold = |move_rel: f64| {
+        let mut m = Mesh::rectangle(0.15, 0.15, Resolution::EdgeLength(0.0075)).unwrap();
+        let o = InsertOptions {
+            move_rel,
+            ..InsertOptions::default()
+        };
+        let (c, l) = ([0.075, 0.075], 0.15);
+        let lines = [
+            ([0.0, 0.0], [l, l]),
+            ([0.0, l], [l, 0.0]),
+            ([0.0, c[1]], [l, c[1]]),
+            ([c[0], 0.0], [c[0], l]),
+        ];
+        for (i, (p, q)) in lines.iter().enumerate() {
+            let ins = m
+                .insert_segment(*p, *q, Crease::new(FoldId(i as u32), 90.0), &o)
+                .unwrap();
+            m.validate().unwrap();
+            assert!(ins.max_deviation <= 0.05 * 0.0075, "{}", ins.max_deviation);
+        }
+        // Within two edge lengths of the centre, where the four lines meet.
+        m.faces()
+            .filter(|&f| {
+                let vs = m.face_vertices(f).map(|v| m.uv(v));
+                vs.iter().all(|p| (p[0] - c[0]).hypot(p[1] - c[1]) < 0.015)
+            })
+            .map(|f| min_angle(&m, f))
+            .fold(180.0, f64::min)
+    };
+    let (fixed, moved) = (fold(0.0), fold(0.25));
+    eprintln!("smallest angle near the centre: {fixed:.2}° without moves, {moved:.2}° with");
     assert!(
-        worst > 2.0 * worst_raw,
-        "flips improved the smallest angle only from {worst_raw} to {worst}"
+        moved > 15.0 && moved > 5.0 * fixed,
+        "smallest angle {moved}° (without moves {fixed}°)"
     );
 }
 
@@ -488,6 +523,7 @@ fn flip_filter_can_veto() {
             Crease::new(FoldId(0), 90.0),
             &InsertOptions::default(),
             &mut |_: &Mesh, _| false,
+            &mut |_: &Mesh, _, _| true,
         )
         .unwrap();
     m.validate().unwrap();

@@ -328,10 +328,47 @@ impl Simulation {
         };
         let (from, to) = (c.from, c.to);
         let crease = Crease::new(id, c.angle_deg);
+        let movable = self.movable_vertices();
         self.surgery(|m| {
-            let ins = m.insert_segment(from, to, crease, &opts)?;
+            let mut flips = |_: &Mesh, _: EdgeId| true;
+            let mut moves = |_: &Mesh, v: fold_mesh::VertexId, _: [f64; 2]| {
+                movable.get(v.idx()).copied().unwrap_or(false)
+            };
+            let ins = m.insert_segment_with(from, to, crease, &opts, &mut flips, &mut moves)?;
             Ok((ins.chain, ins.transfer, ins.vertices))
         })
+    }
+
+    /// The vertices a fold line may move in material space without changing energy or
+    /// forces: free ones whose faces all follow one affine map of the flat sheet (flat, and
+    /// equally strained) and whose hinges are at rest flat. Moving such a vertex inside its
+    /// star keeps that map, so every face keeps its strain and every hinge its angle.
+    fn movable_vertices(&self) -> Vec<bool> {
+        let m = &self.mesh;
+        let x = &self.state.x;
+        m.vertices()
+            .map(|v| {
+                if self.pins.is_pinned(v.idx()) || m.is_boundary_vertex(v) {
+                    return false;
+                }
+                let mut first: Option<nalgebra::Matrix3x2<f64>> = None;
+                for h in m.outgoing(v) {
+                    if self.model_rest_of_edge(h.edge()).abs() > 1e-9 {
+                        return false;
+                    }
+                    let (a, b) = (m.head(h), m.origin(m.next(m.next(h))));
+                    let Some(f) = face_map(m, x, v, a, b) else {
+                        return false;
+                    };
+                    match first {
+                        None => first = Some(f),
+                        Some(f0) if (f - f0).norm() <= 1e-9 * f0.norm().max(1.0) => {}
+                        Some(_) => return false,
+                    }
+                }
+                true
+            })
+            .collect()
     }
 
     /// Makes the material point `p` a vertex (reusing one within the snap tolerance) and
@@ -401,8 +438,12 @@ impl Simulation {
             .iter()
             .map(|&(old, new)| (new, old))
             .collect();
-        let flipped: std::collections::HashSet<EdgeId> =
+        // Flipped edges, and the edges at a moved vertex, are new hinges.
+        let mut flipped: std::collections::HashSet<EdgeId> =
             transfer.flipped_edges.iter().copied().collect();
+        for &v in &transfer.moved_vertices {
+            flipped.extend(self.mesh.outgoing(v).map(|h| h.edge()));
+        }
         let angles = self.model.angles(&self.state.x);
         for (i, &angle) in angles.iter().enumerate() {
             let e = self.model.hinges()[i].edge;
@@ -613,19 +654,24 @@ fn neutral_flip(m: &Mesh, x: &[Vec3], e: EdgeId) -> bool {
     let b = m.head(h);
     let c = m.origin(m.next(m.next(h)));
     let d = m.origin(m.next(m.next(h.twin())));
-    let f = |p: fold_mesh::VertexId,
-             q: fold_mesh::VertexId,
-             r: fold_mesh::VertexId|
-     -> Option<nalgebra::Matrix3x2<f64>> {
-        let (up, uq, ur) = (m.uv(p), m.uv(q), m.uv(r));
-        let dm = nalgebra::Matrix2::new(uq[0] - up[0], ur[0] - up[0], uq[1] - up[1], ur[1] - up[1]);
-        let dm_inv = dm.try_inverse()?;
-        let ds =
-            nalgebra::Matrix3x2::from_columns(&[x[q.idx()] - x[p.idx()], x[r.idx()] - x[p.idx()]]);
-        Some(ds * dm_inv)
-    };
-    match (f(a, b, c), f(b, a, d)) {
+    match (face_map(m, x, a, b, c), face_map(m, x, b, a, d)) {
         (Some(f1), Some(f2)) => (f1 - f2).norm() <= 1e-9 * f1.norm().max(1.0),
         _ => false,
     }
+}
+
+/// The affine map (deformation gradient) from the flat triangle p, q, r to its current shape;
+/// `None` when the flat triangle is degenerate.
+fn face_map(
+    m: &Mesh,
+    x: &[Vec3],
+    p: fold_mesh::VertexId,
+    q: fold_mesh::VertexId,
+    r: fold_mesh::VertexId,
+) -> Option<nalgebra::Matrix3x2<f64>> {
+    let (up, uq, ur) = (m.uv(p), m.uv(q), m.uv(r));
+    let dm = nalgebra::Matrix2::new(uq[0] - up[0], ur[0] - up[0], uq[1] - up[1], ur[1] - up[1]);
+    let dm_inv = dm.try_inverse()?;
+    let ds = nalgebra::Matrix3x2::from_columns(&[x[q.idx()] - x[p.idx()], x[r.idx()] - x[p.idx()]]);
+    Some(ds * dm_inv)
 }

@@ -51,6 +51,61 @@ fn cutting_a_crease_into_a_flat_sheet_changes_no_energy_or_force() {
     assert!(fmax <= 1e-12 * membrane_scale, "forces {fmax} N");
 }
 
+/// A fold cut into flat paper moves the vertices it passes closely onto itself (no slivers),
+/// and that is energy-neutral too: the faces around a moved vertex keep one affine map.
+#[test]
+fn moving_vertices_onto_a_crease_in_flat_paper_is_energy_neutral() {
+    let mut s = sim(Integrator::BackwardEuler);
+    // Tilted and shifted, so that the flat sheet's positions are not its material coordinates.
+    let rot = nalgebra::Rotation3::from_euler_angles(0.3, -0.2, 0.7);
+    let x: Vec<_> = s
+        .state()
+        .x
+        .iter()
+        .map(|p| rot * p + shell_core::Vec3::new(0.01, 0.02, 0.03))
+        .collect();
+    let v = vec![shell_core::Vec3::zeros(); x.len()];
+    s.set_state(x, v).unwrap();
+    let (e0, _) = energy_and_forces(&s);
+    let uvs_before = s.mesh().uvs().to_vec();
+    s.fold(
+        &[
+            CreaseLine {
+                from: [0.0, 0.0],
+                to: [0.1, 0.1],
+                angle_deg: 90.0,
+            },
+            CreaseLine {
+                from: [0.0, 0.1],
+                to: [0.1, 0.0],
+                angle_deg: -90.0,
+            },
+        ],
+        1.0,
+        Ramp::Linear,
+        AngleParam::Theta,
+    )
+    .unwrap();
+    s.mesh().validate().unwrap();
+    let moved = uvs_before
+        .iter()
+        .zip(s.mesh().uvs())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert!(moved > 0, "no vertex moved onto the diagonals");
+    let (e1, g1) = energy_and_forces(&s);
+    let d = s.model().material().bending_stiffness();
+    assert!(
+        e0 <= 1e-12 * d * 0.01 && e1 <= 1e-12 * d * 0.01,
+        "energy {e0} → {e1}"
+    );
+    let m = s.model().material();
+    let membrane_scale = m.youngs_modulus() * m.thickness() * 0.01;
+    let fmax = g1.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+    assert!(fmax <= 1e-12 * membrane_scale, "forces {fmax} N");
+    eprintln!("{moved} vertices moved onto the creases; E {e0:.2e} → {e1:.2e} J, largest force {fmax:.2e} N");
+}
+
 #[test]
 fn cutting_a_crease_into_curled_paper_at_rest_changes_no_energy_or_force() {
     // Curled paper (the paper's curved sheets): rolled onto a cylinder of radius 8 cm, the
@@ -83,6 +138,7 @@ fn cutting_a_crease_into_curled_paper_at_rest_changes_no_energy_or_force() {
     let m = s.model().material();
     let scale = m.youngs_modulus() * m.thickness() * 0.01; // membrane force of unit strain on an element
     let f0 = g0.iter().fold(0.0f64, |a, g| a.max(g.abs()));
+    let uvs_before = s.mesh().uvs().to_vec();
     s.fold(
         &[CreaseLine {
             from: [0.02, 0.0],
@@ -95,6 +151,13 @@ fn cutting_a_crease_into_curled_paper_at_rest_changes_no_energy_or_force() {
     )
     .unwrap();
     s.mesh().validate().unwrap();
+    // Curved faces: the cut may not move a vertex (that would change rest lengths).
+    let moved = uvs_before
+        .iter()
+        .zip(s.mesh().uvs())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(moved, 0, "vertices of curved paper moved");
     let (e1, g1) = energy_and_forces(&s);
     let f1 = g1.iter().fold(0.0f64, |a, g| a.max(g.abs()));
     eprintln!("cut into curled paper: E {e0:.3e} → {e1:.3e} J, largest force {f0:.2e} → {f1:.2e} N (element scale {scale:.2e} N)");

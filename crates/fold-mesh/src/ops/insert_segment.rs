@@ -3,7 +3,7 @@
 
 use crate::geom::{cross, dist, dot, lerp, norm, point_segment, sub, P2};
 use crate::ops::delaunay::AllowAll;
-use crate::ops::{FlipFilter, Location};
+use crate::ops::{FlipFilter, Location, MoveFilter};
 use crate::{check_finite, Crease, EdgeId, EdgeKind, Mesh, MeshError, Transfer, VertexId};
 
 /// Options of [`Mesh::insert_segment`].
@@ -11,11 +11,17 @@ use crate::{check_finite, Crease, EdgeId, EdgeKind, Mesh, MeshError, Transfer, V
 pub struct InsertOptions {
     /// Snap tolerance, relative to the local edge length: a fold end within it of a vertex (or
     /// an edge) uses that vertex (or a point of that edge), and the line reuses a vertex it
-    /// passes within this distance of instead of splitting an edge next to it. Vertices never
-    /// move (that would change the rest shape of a sheet that is already deformed); the crease
+    /// passes within this distance of instead of splitting an edge next to it. The crease
     /// runs straight between its (snapped) ends and may bend by up to this distance at a
-    /// reused vertex, so it lies within twice the tolerance of the requested line. Default 0.05.
+    /// reused vertex that cannot move, so it lies within twice the tolerance of the requested
+    /// line. Default 0.05.
     pub snap_rel: f64,
+    /// Move tolerance, relative to the mean edge length at a vertex: a plain interior vertex
+    /// (no crease at it) within this distance of the line, or of a fold end, moves onto it
+    /// when the move filter agrees and the faces around it stay well shaped (their smallest
+    /// angle keeps at least 60 % of min(its old value, 30°)). This is what keeps a fold from
+    /// leaving slivers next to vertices it passes closely; 0 turns it off. Default 0.25.
+    pub move_rel: f64,
     /// Flip plain edges afterwards to restore a constrained Delaunay triangulation. Default on.
     pub delaunay: bool,
 }
@@ -24,6 +30,7 @@ impl Default for InsertOptions {
     fn default() -> Self {
         InsertOptions {
             snap_rel: 0.05,
+            move_rel: 0.25,
             delaunay: true,
         }
     }
@@ -57,13 +64,14 @@ impl Mesh {
         crease: Crease,
         opts: &InsertOptions,
     ) -> Result<Insertion, MeshError> {
-        self.insert_segment_with(p, q, crease, opts, &mut AllowAll)
+        self.insert_segment_with(p, q, crease, opts, &mut AllowAll, &mut AllowAll)
     }
 
     /// Cuts the straight segment `p`–`q` into the mesh: creates `p` and `q` as vertices when
     /// they are not (inside a face, on an edge or on the outline), walks from `p` to `q`
     /// through the faces the segment crosses, splitting each crossed edge at the intersection,
-    /// reusing edges that lie on the line and vertices within the snap tolerance, marks the
+    /// reusing edges that lie on the line and vertices within the snap tolerance, moving onto
+    /// the line the plain vertices within the move tolerance that `moves` allows, marks the
     /// chain with `crease`, then flips plain edges that `filter` allows back to constrained
     /// Delaunay. The work grows with the faces crossed (plus the outline's length for the
     /// validity check), not with the size of the mesh.
@@ -80,6 +88,7 @@ impl Mesh {
         crease: Crease,
         opts: &InsertOptions,
         filter: &mut dyn FlipFilter,
+        moves: &mut dyn MoveFilter,
     ) -> Result<Insertion, MeshError> {
         check_finite(|| "fold start".into(), p)?;
         check_finite(|| "fold end".into(), q)?;
@@ -111,7 +120,7 @@ impl Mesh {
             .map_err(|w| seg_err(&w))?;
 
         self.begin_journal();
-        let out = self.insert_checked(p, q, lp, crease, opts, filter, tol_len);
+        let out = self.insert_checked(p, q, lp, crease, opts, filter, moves, tol_len);
         match out {
             Ok(_) => self.commit_journal(),
             Err(_) => self.rollback_journal(),
@@ -129,9 +138,11 @@ impl Mesh {
         crease: Crease,
         opts: &InsertOptions,
         filter: &mut dyn FlipFilter,
+        moves: &mut dyn MoveFilter,
         tol_len: f64,
     ) -> Result<Insertion, MeshError> {
         let snap = opts.snap_rel.max(0.0);
+        let mrel = opts.move_rel.max(0.0);
         let seg_err = |why: &str| MeshError::BadSegment {
             x0: p[0],
             y0: p[1],
@@ -140,18 +151,26 @@ impl Mesh {
             why: why.into(),
         };
         let mut tr = Transfer::default();
-        let vp = self.materialize(lp, &mut tr)?;
+        let vp = match self.move_to_end(lp, p, None, mrel, moves, &mut tr) {
+            Some(v) => v,
+            None => self.materialize(lp, &mut tr)?,
+        };
         if let Some(f) = self.any_face_at(vp) {
             self.locate_hint = f;
         }
         let fq = self.find_face(q)?;
         let lq = self.classify(fq, q, snap);
-        let vq = self.materialize(lq, &mut tr)?;
+        let vq = match self.move_to_end(lq, q, Some(vp), mrel, moves, &mut tr) {
+            Some(v) => v,
+            None => self.materialize(lq, &mut tr)?,
+        };
         if vq == vp {
             return Err(zero_length(p, q, tol_len));
         }
 
-        let (chain, vertices) = self.walk(vp, vq, snap, &mut tr).map_err(|w| seg_err(&w))?;
+        let (chain, vertices) = self
+            .walk(vp, vq, snap, mrel, moves, &mut tr)
+            .map_err(|w| seg_err(&w))?;
         let mut overwritten = Vec::new();
         for &e in &chain {
             let old = self.edge_kind(e);
@@ -260,6 +279,8 @@ impl Mesh {
         vp: VertexId,
         vq: VertexId,
         snap: f64,
+        mrel: f64,
+        moves: &mut dyn MoveFilter,
         tr: &mut Transfer,
     ) -> Result<(Vec<EdgeId>, Vec<VertexId>), String> {
         let a0 = self.uv(vp);
@@ -268,6 +289,8 @@ impl Mesh {
         let len = norm(d);
         let s_of = |x: P2| dot(sub(x, a0), d) / (len * len);
         let off = |x: P2| (cross(d, sub(x, a0)) / len).abs();
+        // The foot of a point on the line, kept strictly inside the segment.
+        let foot = |x: P2| lerp(a0, b0, s_of(x).clamp(1e-9, 1.0 - 1e-9));
         let mut cur = vp;
         let mut chain = Vec::new();
         let mut vertices = vec![vp];
@@ -280,7 +303,8 @@ impl Mesh {
             let tol = snap * self.vertex_scale(cur);
             // (a) An existing edge along the line.
             let mut best: Option<(f64, crate::HalfedgeId)> = None;
-            for h in self.outgoing(cur) {
+            let outgoing: Vec<_> = self.outgoing(cur).collect();
+            for h in outgoing {
                 let w = self.head(h);
                 let pw = self.uv(w);
                 // Strictly between here and the end (which sits at s = 1).
@@ -290,7 +314,11 @@ impl Mesh {
                 // the rest of the line running off or along the paper's edge.
                 let interior =
                     !self.is_boundary_edge(h.edge()) && (w == vq || !self.is_boundary_vertex(w));
-                if interior && (w == vq || (ahead && off(pw) <= tol)) {
+                let near = ahead
+                    && (off(pw) <= tol
+                        || (off(pw) <= mrel * self.vertex_scale(w)
+                            && self.may_move(w, foot(pw), moves)));
+                if interior && (w == vq || near) {
                     let dir = sub(pw, self.uv(cur));
                     let cosang = dot(dir, d) / (norm(dir) * len);
                     let score = if w == vq { 2.0 } else { cosang };
@@ -300,6 +328,12 @@ impl Mesh {
                 }
             }
             if let Some((_, h)) = best {
+                let w = self.head(h);
+                if w != vq {
+                    // On the line exactly when it can move there (else within the snap).
+                    let pw = self.uv(w);
+                    self.snap_onto(w, foot(pw), mrel, moves, tr);
+                }
                 chain.push(h.edge());
                 cur = self.head(h);
                 vertices.push(cur);
@@ -359,7 +393,24 @@ impl Mesh {
                             && off(m.uv(w)) <= tol.max(etol)
                             && s_of(m.uv(w)) > s_cur + 1e-9))
             };
-            let hn = if u * elen <= etol && snappable(self, to_a) {
+            // A corner close to the line moves onto it rather than leave a sliver beside it.
+            let mut moved = None;
+            for hh in [to_a, to_b] {
+                let w = self.head(hh);
+                let pw = self.uv(w);
+                if w != vq
+                    && moved.is_none()
+                    && !self.is_boundary_edge(hh.edge())
+                    && s_of(pw) > s_cur + 1e-9
+                    && off(pw) <= mrel * self.vertex_scale(w)
+                    && self.snap_onto(w, foot(pw), mrel, moves, tr)
+                {
+                    moved = Some(hh);
+                }
+            }
+            let hn = if let Some(hh) = moved {
+                hh
+            } else if u * elen <= etol && snappable(self, to_a) {
                 to_a
             } else if (1.0 - u) * elen <= etol && snappable(self, to_b) {
                 to_b
@@ -403,6 +454,78 @@ impl Mesh {
         Err(format!(
             "walk from {vp} to {vq} did not arrive (internal error)"
         ))
+    }
+
+    /// Whether `v` may move to `to`: a plain interior vertex (no crease at it), within its
+    /// star, keeping the faces around it well shaped, and allowed by the filter.
+    fn may_move(&self, v: VertexId, to: P2, moves: &mut dyn MoveFilter) -> bool {
+        if self.is_boundary_vertex(v)
+            || self
+                .outgoing(v)
+                .any(|h| self.edge_kind(h.edge()).is_crease())
+        {
+            return false;
+        }
+        let before = self.star_min_angle(v, self.uv(v));
+        let after = self.star_min_angle(v, to);
+        after >= 0.6 * before.min(30f64.to_radians())
+            && self.check_move(v, to).is_ok()
+            && moves.allow_move(self, v, to)
+    }
+
+    /// Moves `v` to `to` when [`Mesh::may_move`] agrees and `to` is within the move tolerance;
+    /// true when `v` is now there.
+    fn snap_onto(
+        &mut self,
+        v: VertexId,
+        to: P2,
+        mrel: f64,
+        moves: &mut dyn MoveFilter,
+        tr: &mut Transfer,
+    ) -> bool {
+        let d = dist(self.uv(v), to);
+        let scale = self.vertex_scale(v);
+        if d <= 1e-12 * scale {
+            return true;
+        }
+        if d > mrel * scale || !self.may_move(v, to, moves) {
+            return false;
+        }
+        match self.move_vertex(v, to) {
+            Ok(t) => {
+                tr.extend(t);
+                true
+            }
+            Err(_) => false,
+        }
+    }
+
+    /// For a fold end that is not at a vertex: the nearest corner of its face (or edge) moved
+    /// onto it, when one (other than `keep`) is within the move tolerance and may move.
+    fn move_to_end(
+        &mut self,
+        loc: Location,
+        p: P2,
+        keep: Option<VertexId>,
+        mrel: f64,
+        moves: &mut dyn MoveFilter,
+        tr: &mut Transfer,
+    ) -> Option<VertexId> {
+        let corners: Vec<VertexId> = match loc {
+            Location::Vertex(_) => return None,
+            Location::Edge(e, _) => self.edge_vertices(e).to_vec(),
+            Location::Face(f, _) => self.face_vertices(f).to_vec(),
+        };
+        let mut by_distance: Vec<(f64, VertexId)> = corners
+            .into_iter()
+            .filter(|&v| Some(v) != keep)
+            .map(|v| (dist(self.uv(v), p), v))
+            .collect();
+        by_distance.sort_by(|a, b| a.0.total_cmp(&b.0));
+        by_distance
+            .into_iter()
+            .find(|&(_, v)| self.snap_onto(v, p, mrel, moves, tr))
+            .map(|(_, v)| v)
     }
 }
 
