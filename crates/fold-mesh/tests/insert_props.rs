@@ -1,6 +1,8 @@
 //! Property tests: random sheets, random sequences of random segments of every awkward kind.
 //! After each insertion the mesh validates, the crease chain is collinear with p→q within the
-//! snap tolerance and covers it end to end, and the sheet's area is unchanged.
+//! snap tolerance and covers it end to end, the sheet's area is unchanged, and the transfer
+//! record carries the old material coordinates to the new ones (vertices moved onto the line
+//! included).
 
 use fold_mesh::{Crease, EdgeKind, FoldId, InsertOptions, Mesh, MeshError, Resolution};
 use proptest::prelude::*;
@@ -86,9 +88,25 @@ fn check(m: &mut Mesh, p: [f64; 2], q: [f64; 2], fold: u32) -> Result<(), TestCa
     let area = m.sheet_area();
     let opts = InsertOptions::default();
     let hmax = m.edges().map(|e| m.edge_length(e)).fold(0.0, f64::max);
+    let mut carried = m.uvs().to_vec();
     match m.insert_segment(p, q, Crease::new(FoldId(fold), 90.0), &opts) {
         Ok(ins) => {
             m.validate().map_err(TestCaseError::fail)?;
+            // The record carries the old material coordinates to the new ones: new vertices
+            // and moved ones (a move is weighted within the old face that holds its target).
+            ins.transfer
+                .apply_to_vertices(&mut carried, [0.0; 2], |a, x, w| {
+                    [a[0] + w * x[0], a[1] + w * x[1]]
+                });
+            for (c, u) in carried.iter().zip(m.uvs()) {
+                prop_assert!(
+                    (c[0] - u[0]).abs() <= 1e-12 * hmax.max(1.0)
+                        && (c[1] - u[1]).abs() <= 1e-12 * hmax.max(1.0),
+                    "transfer gives {:?}, the mesh {:?}",
+                    c,
+                    u
+                );
+            }
             prop_assert!((m.boundary_area() - area).abs() <= 1e-9 * area);
             // The ends may snap by the tolerance, and the line between them may pass a vertex
             // within the tolerance again.
