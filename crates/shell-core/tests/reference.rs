@@ -52,12 +52,14 @@ fn elastica_matches_the_published_values() {
 
 #[test]
 fn rollup_to_a_circle() {
-    // φ = 2π on 30 elements along L, quasi-static in 8 increments. At this curvature the
-    // kami strip is a wide plate (Searle parameter b²/(R t) ≈ 560), so it bends
-    // cylindrically with the plate stiffness D, as the EI = D·b says; against D the
-    // energy is 2.9 % high and the moment 3.8 % high here (5.1 % and 6.9 % on 20
-    // elements: an O(h/L) excess at the clamps that refinement removes). 1 % is not reached
-    // at a cheap configuration; the bounds below are what is.
+    // φ = 2π on 30 elements along L (9 rows of equilateral triangles across), quasi-static
+    // in 8 increments. At this curvature the kami strip is a wide plate (Searle parameter
+    // b²/(R t) ≈ 560), so it bends nearly cylindrically with the plate stiffness D, as the
+    // issue's EI = D·b says. Measured: energy (bending + membrane) 2.3 % low, moment 1.5 %
+    // low. The bending energy alone is 3.2 % low on 30 elements and 2.1 % low on 60: the
+    // free long edges relax (anticlastically) over a row of elements, wider than the
+    // physical boundary layer √(Rt) ≈ 1 mm; the membrane part (+0.9 %) is the misfit of
+    // holding both ends on the exact arc. 1 % is not reached at a cheap configuration.
     let r = rollup::run(
         std::f64::consts::TAU,
         &cfg(Integrator::QuasiStatic, 1.0 / 8.0, rollup::LENGTH / 30.0),
@@ -66,12 +68,12 @@ fn rollup_to_a_circle() {
     assert_eq!(r.outcome, Outcome::Stable);
     let get = |n: &str| r.get(n).unwrap();
     assert!(
-        get("energy") < 0.035,
+        get("energy") < 0.03,
         "energy off D·bφ²/2L by {}",
         get("energy")
     );
     assert!(
-        get("moment") < 0.045,
+        get("moment") < 0.02,
         "moment off D·bφ/L by {}",
         get("moment")
     );

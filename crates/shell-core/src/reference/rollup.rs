@@ -43,14 +43,24 @@ fn arc(s: f64, y: f64, phi: f64) -> Vec3 {
     p + (s - along) * Vec3::new(th.cos(), 0.0, th.sin())
 }
 
+/// The width of the strip meshed with edge length `h`: [`WIDTH`] rounded to whole rows of
+/// equilateral triangles. The rectangle mesher would otherwise squeeze or stretch its rows to
+/// fit WIDTH (by up to half a row), and the hinge energy is sensitive to that: on 30
+/// elements along L, 9 rows where 8.66 fit made the strip 2 % stiffer, on 31 elements 2.5 %
+/// softer, on 29 elements 8.6 % softer (bending energy at φ = 2π against D·b·φ²/2L).
+pub fn strip_width(h: f64) -> f64 {
+    let row = h * 3f64.sqrt() / 2.0;
+    (WIDTH / row).round().max(1.0) * row
+}
+
 /// The reference reaction moment and energy for turning `phi` (N·m, J), with D and with
-/// 8/9 D.
-pub fn reference(phi: f64) -> ((f64, f64), (f64, f64)) {
+/// 8/9 D, for the strip of width `b`.
+pub fn reference(phi: f64, b: f64) -> ((f64, f64), (f64, f64)) {
     let d = Material::preset("kami").expect("kami").bending_stiffness();
     let at = |k: f64| {
         (
-            k * WIDTH * phi / LENGTH,
-            k * WIDTH * phi * phi / (2.0 * LENGTH),
+            k * b * phi / LENGTH,
+            k * b * phi * phi / (2.0 * LENGTH),
         )
     };
     (at(d), at(FREE_STRIP_STIFFNESS * d))
@@ -65,7 +75,8 @@ pub fn run(phi: f64, config: &Config) -> Run {
     let mat = Material::preset("kami").expect("kami");
     let n = (LENGTH / config.edge_length).round().max(2.0);
     let h = LENGTH / n;
-    let mesh = rectangle(LENGTH + 2.0 * h, WIDTH, h);
+    let b = strip_width(h);
+    let mesh = rectangle(LENGTH + 2.0 * h, b, h);
     let mut model = ShellModel::new(&mesh, &mat, &ModelOptions::default()).expect("model");
     let mut state = State::flat(&mesh);
     let tol = 1e-9 * LENGTH;
@@ -133,7 +144,7 @@ pub fn run(phi: f64, config: &Config) -> Run {
         f64::NAN
     };
     let energy = e.stretch + e.bend;
-    let ((m_ref, e_ref), (m_n, e_n)) = reference(phi);
+    let ((m_ref, e_ref), (m_n, e_n)) = reference(phi, b);
     // Centre line: distance from the circle of radius L/φ about its centre.
     let circle = if phi.abs() > 1e-12 {
         let r = LENGTH / phi;
