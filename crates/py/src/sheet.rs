@@ -371,7 +371,7 @@ impl Sheet {
     /// triangles when `edge_length` is None, else near-equilateral triangles of about that
     /// edge length (m). Flat at rest at z = 0.
     #[staticmethod]
-    #[pyo3(signature = (width, height, material=None, edge_length=None, *, integrator="backward-euler", dt=1.0/60.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0))]
+    #[pyo3(signature = (width, height, material=None, edge_length=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0))]
     #[allow(clippy::too_many_arguments)]
     fn rectangle(
         width: f64,
@@ -399,7 +399,7 @@ impl Sheet {
     /// Any flat sheet: material coordinates `uv` (N, 2) float64 in metres and
     /// counter-clockwise triangles `faces` (M, 3) of vertex indices (any integer dtype).
     #[staticmethod]
-    #[pyo3(signature = (uv, faces, material=None, *, integrator="backward-euler", dt=1.0/60.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0))]
+    #[pyo3(signature = (uv, faces, material=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0))]
     #[allow(clippy::too_many_arguments)]
     fn from_mesh(
         uv: &Bound<'_, PyAny>,

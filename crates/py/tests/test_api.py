@@ -98,7 +98,7 @@ def test_minimal_rectangle_is_two_triangles() -> None:
     s = Sheet.rectangle(0.2, 0.1)
     assert (s.n_vertices, s.n_faces, s.n_edges) == (4, 2, 5)
     assert s.material == Material.preset("kami")
-    assert s.dt == pytest.approx(1 / 60)
+    assert s.dt == pytest.approx(1 / 30)
 
 
 def test_arrays_are_copies() -> None:

@@ -57,12 +57,7 @@ pub fn strip_width(h: f64) -> f64 {
 /// 8/9 D, for the strip of width `b`.
 pub fn reference(phi: f64, b: f64) -> ((f64, f64), (f64, f64)) {
     let d = Material::preset("kami").expect("kami").bending_stiffness();
-    let at = |k: f64| {
-        (
-            k * b * phi / LENGTH,
-            k * b * phi * phi / (2.0 * LENGTH),
-        )
-    };
+    let at = |k: f64| (k * b * phi / LENGTH, k * b * phi * phi / (2.0 * LENGTH));
     (at(d), at(FREE_STRIP_STIFFNESS * d))
 }
 

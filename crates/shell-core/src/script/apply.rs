@@ -32,7 +32,9 @@ pub enum ScriptEvent<'a> {
 pub fn build(script: &Script) -> Result<Simulation, SimError> {
     let p = &script.paper;
     let res = match &p.mesh {
-        MeshSpec::Default => Resolution::EdgeLength(p.width.min(p.height) / 30.0),
+        MeshSpec::Default => Resolution::EdgeLength(super::types::default_edge_length(
+            p.width, p.height, p.gravity,
+        )),
         MeshSpec::Named(_) => Resolution::Minimal,
         MeshSpec::EdgeLength { edge_length } => Resolution::EdgeLength(*edge_length),
     };

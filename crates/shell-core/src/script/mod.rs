@@ -14,6 +14,7 @@ pub use apply::{
 pub use parse::{parse_script, resolve, ScriptError};
 pub use pattern::{pattern_script, PatternRun};
 pub use types::{
-    CreaseSpec, FoldAllStep, FoldStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RampName,
-    RegionSpec, Rgb, Script, SegmentSpec, SettleStep, SolverSpec, Step, ViewSpec,
+    default_edge_length, CreaseSpec, FoldAllStep, FoldStep, MaterialSpec, MeshSpec, PaperSpec,
+    PinSpec, Point, RampName, RegionSpec, Rgb, Script, SegmentSpec, SettleStep, SolverSpec, Step,
+    ViewSpec, DEFAULT_DT,
 };

@@ -96,7 +96,8 @@ pub struct PaperSpec {
     /// A preset name or explicit constants. Default "kami".
     #[serde(default)]
     pub material: MaterialSpec,
-    /// Triangulation. Default: edge length = the shorter side / 30.
+    /// Triangulation. Default: [`default_edge_length`] (the shorter side / 20, or / 30 with
+    /// gravity).
     #[serde(default)]
     pub mesh: MeshSpec,
     /// Gravity along −z (9.81 m/s²). Default off.
@@ -133,7 +134,7 @@ impl Default for MaterialSpec {
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize, Default)]
 #[serde(untagged)]
 pub enum MeshSpec {
-    /// The default: edge length = the shorter side / 30.
+    /// The default: [`default_edge_length`].
     #[default]
     #[serde(skip)]
     Default,
@@ -169,7 +170,19 @@ fn default_integrator() -> String {
 }
 
 fn default_dt() -> f64 {
-    1.0 / 60.0
+    DEFAULT_DT
+}
+
+/// The default time step of a script (s): backward Euler folds to the same angles at 1/30 s
+/// as at 1/60 s, 1.2–1.7× faster (`docs/speed-vs-accuracy.md`).
+pub const DEFAULT_DT: f64 = 1.0 / 30.0;
+
+/// The default edge length of a script's sheet: the shorter side / 20, or / 30 with gravity.
+/// Crease folds reach their angles as exactly at / 20 as at / 30, 2–3× faster; facets
+/// that sag under their weight need about 30 elements along the bent length
+/// (`docs/speed-vs-accuracy.md`).
+pub fn default_edge_length(width: f64, height: f64, gravity: bool) -> f64 {
+    width.min(height) / if gravity { 30.0 } else { 20.0 }
 }
 
 impl Default for SolverSpec {
