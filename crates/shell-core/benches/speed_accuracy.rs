@@ -204,6 +204,41 @@ fn main() {
             }
         }
     }
+    // Stability against stiffness: the swing on 10 mm edges with the paper's Young's modulus
+    // scaled, every integrator over the implicit and the explicit steps (explicit: at most
+    // 4000 steps). Errors against Newmark at dt_ref with the same stiffness and mesh.
+    if !quick {
+        let edge = 0.01;
+        for scale in [1e-4, 1e-2, 1.0] {
+            let same = swing::reference_with(edge, dt_ref, swing::HORIZON, scale);
+            for &dt in dts.iter().chain(&explicit_dts) {
+                for integ in [
+                    be,
+                    Integrator::NEWMARK,
+                    Integrator::NEWMARK_DAMPED,
+                    Integrator::ExplicitEuler,
+                    Integrator::SymplecticEuler,
+                ] {
+                    let explicit = matches!(
+                        integ,
+                        Integrator::ExplicitEuler | Integrator::SymplecticEuler
+                    );
+                    if explicit != explicit_dts.contains(&dt) {
+                        continue;
+                    }
+                    let horizon = if explicit {
+                        swing::HORIZON.min(4000.0 * dt)
+                    } else {
+                        swing::HORIZON
+                    };
+                    let c = cfg(integ, dt, edge, true);
+                    let mut r = swing::run_with(&c, horizon, &same, &same, scale);
+                    r.problem = "swing-stiffness".into();
+                    push(r, &mut runs);
+                }
+            }
+        }
+    }
     let total = t0.elapsed().as_secs_f64();
     println!("{} runs in {total:.0} s", runs.len());
 
@@ -233,6 +268,11 @@ fn problems(runs: &[Run]) -> Vec<String> {
     p
 }
 
+/// Problems run only for the stability maps: no Pareto chart, no headline.
+fn map_only(problem: &str) -> bool {
+    problem == "swing-explicit" || problem == "swing-stiffness"
+}
+
 fn usable(r: &Run) -> bool {
     matches!(r.outcome, Outcome::Stable) && r.error.is_finite()
 }
@@ -241,7 +281,7 @@ fn usable(r: &Run) -> bool {
 fn headlines(runs: &[Run]) -> Vec<String> {
     problems(runs)
         .iter()
-        .filter(|p| p.as_str() != "swing-explicit")
+        .filter(|p| !map_only(p))
         .map(|p| {
             let best = runs
                 .iter()
@@ -405,10 +445,7 @@ fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
 
 fn charts(runs: &[Run]) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<_>| e.to_string();
-    for p in problems(runs)
-        .iter()
-        .filter(|p| p.as_str() != "swing-explicit")
-    {
+    for p in problems(runs).iter().filter(|p| !map_only(p)) {
         let rs: Vec<&Run> = runs
             .iter()
             .filter(|r| &r.problem == p && usable(r))
@@ -485,76 +522,38 @@ fn charts(runs: &[Run]) -> Result<(), String> {
         })?;
     }
 
-    // Stability map on the swing: dt against edge length, one panel per integrator.
+    // Stability maps on the swing, one panel per integrator: dt against edge length, and dt
+    // against the paper's stiffness.
     let swing: Vec<&Run> = runs
         .iter()
-        .filter(|r| r.problem.starts_with("swing"))
+        .filter(|r| r.problem == "swing" || r.problem == "swing-explicit")
         .collect();
-    png("stability", |root| {
-        let (top, bottom) = root.split_vertically(H - 28);
-        let panels = top.split_evenly((1, 5));
-        let (x0, x1) = bounds(swing.iter().map(|r| r.config.dt));
-        let (y0, y1) = bounds(swing.iter().map(|r| r.config.edge_length));
-        for (panel, integ) in panels.iter().zip([
-            Integrator::BackwardEuler,
-            Integrator::NEWMARK,
-            Integrator::NEWMARK_DAMPED,
-            Integrator::ExplicitEuler,
-            Integrator::SymplecticEuler,
-        ]) {
-            let mut c = ChartBuilder::on(panel)
-                .caption(integ.name(), ("sans-serif", 16))
-                .margin(6)
-                .x_label_area_size(30)
-                .y_label_area_size(40)
-                .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
-                .map_err(e)?;
-            c.configure_mesh()
-                .x_labels(3)
-                .y_labels(4)
-                .x_label_formatter(&|v| format!("{v:.0e}"))
-                .y_label_formatter(&|v| format!("{v:.3}"))
-                .x_desc("dt (s)")
-                .y_desc("edge (m)")
-                .label_style(("sans-serif", 11))
-                .draw()
-                .map_err(e)?;
-            c.draw_series(
-                swing
-                    .iter()
-                    .filter(|r| r.config.integrator == integ)
-                    .map(|r| {
-                        let col = match r.outcome {
-                            Outcome::Stable => RGBColor(0, 158, 115),
-                            Outcome::Diverged(_) => RGBColor(213, 0, 0),
-                            _ => RGBColor(0, 90, 200),
-                        };
-                        let at = (r.config.dt, r.config.edge_length);
-                        match r.outcome {
-                            Outcome::Diverged(_) => {
-                                Cross::new(at, 6, col.stroke_width(2)).into_dyn()
-                            }
-                            Outcome::Stable => Circle::new(at, 6, col.filled()).into_dyn(),
-                            _ => TriangleMarker::new(at, 7, col.filled()).into_dyn(),
-                        }
-                    }),
-            )
-            .map_err(e)?;
-        }
-        bottom.draw(&Text::new(
-            "swing, 0.8 s (explicit: at most 4000 steps)   green dot: stable   red cross: diverged   blue triangle: too damped (amplitude < 1/2)",
-            (10, 6),
-            ("sans-serif", 13),
-        ))
-        .map_err(e)?;
-        Ok(())
-    })?;
+    stability_map(
+        "stability",
+        &swing,
+        |r| r.config.edge_length,
+        "edge (m)",
+        "swing, 0.8 s (explicit: at most 4000 steps)",
+    )?;
+    let stiff: Vec<&Run> = runs
+        .iter()
+        .filter(|r| r.problem == "swing-stiffness")
+        .collect();
+    if !stiff.is_empty() {
+        stability_map(
+            "stability-stiffness",
+            &stiff,
+            |r| r.get("youngs_scale").unwrap_or(f64::NAN),
+            "E / E(printer paper)",
+            "swing on 10 mm edges, 0.8 s (explicit: at most 4000 steps)",
+        )?;
+    }
 
     // Accuracy against degrees of freedom: the least error per problem and mesh.
     png("accuracy-vs-dofs", |root| {
         let ps: Vec<String> = problems(runs)
             .into_iter()
-            .filter(|p| p != "swing-explicit")
+            .filter(|p| !map_only(p))
             .collect();
         let rs: Vec<&Run> = runs
             .iter()
@@ -606,6 +605,95 @@ fn charts(runs: &[Run]) -> Result<(), String> {
             .position(SeriesLabelPosition::LowerLeft)
             .label_font(("sans-serif", 12))
             .draw()
+            .map_err(e)?;
+        Ok(())
+    })
+}
+
+/// A stability map: dt against `y` of each run, one panel per integrator; green dot stable,
+/// red cross diverged, blue triangle too damped.
+fn stability_map(
+    name: &str,
+    runs: &[&Run],
+    y: impl Fn(&Run) -> f64,
+    y_desc: &str,
+    what: &str,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    png(name, |root| {
+        let (top, bottom) = root.split_vertically(H - 28);
+        let panels = top.split_evenly((1, 5));
+        let (x0, x1) = bounds(runs.iter().map(|r| r.config.dt));
+        let (y0, y1) = bounds(runs.iter().map(|r| y(r)));
+        // One label per value drawn (a log axis would label only decades).
+        let mut ys: Vec<f64> = runs
+            .iter()
+            .map(|r| y(r))
+            .filter(|v| v.is_finite())
+            .collect();
+        ys.sort_by(f64::total_cmp);
+        ys.dedup();
+        for (panel, integ) in panels.iter().zip([
+            Integrator::BackwardEuler,
+            Integrator::NEWMARK,
+            Integrator::NEWMARK_DAMPED,
+            Integrator::ExplicitEuler,
+            Integrator::SymplecticEuler,
+        ]) {
+            let mut c = ChartBuilder::on(panel)
+                .caption(integ.name(), ("sans-serif", 16))
+                .margin(6)
+                .x_label_area_size(30)
+                .y_label_area_size(44)
+                .build_cartesian_2d(
+                    (x0..x1).log_scale(),
+                    (y0..y1).log_scale().with_key_points(ys.clone()),
+                )
+                .map_err(e)?;
+            c.configure_mesh()
+                .x_labels(3)
+                .x_label_formatter(&|v| format!("{v:.0e}"))
+                .y_label_formatter(&|v| {
+                    if *v < 0.01 {
+                        format!("{v:.0e}")
+                    } else {
+                        format!("{v:.3}")
+                    }
+                })
+                .x_desc("dt (s)")
+                .y_desc(y_desc)
+                .label_style(("sans-serif", 11))
+                .draw()
+                .map_err(e)?;
+            c.draw_series(
+                runs.iter()
+                    .filter(|r| r.config.integrator == integ)
+                    .map(|r| {
+                        let col = match r.outcome {
+                            Outcome::Stable => RGBColor(0, 158, 115),
+                            Outcome::Diverged(_) => RGBColor(213, 0, 0),
+                            _ => RGBColor(0, 90, 200),
+                        };
+                        let at = (r.config.dt, y(r));
+                        match r.outcome {
+                            Outcome::Diverged(_) => {
+                                Cross::new(at, 6, col.stroke_width(2)).into_dyn()
+                            }
+                            Outcome::Stable => Circle::new(at, 6, col.filled()).into_dyn(),
+                            _ => TriangleMarker::new(at, 7, col.filled()).into_dyn(),
+                        }
+                    }),
+            )
+            .map_err(e)?;
+        }
+        bottom
+            .draw(&Text::new(
+                format!(
+                    "{what}   green dot: stable   red cross: diverged   blue triangle: too damped (amplitude < 1/2)"
+                ),
+                (10, 6),
+                ("sans-serif", 13),
+            ))
             .map_err(e)?;
         Ok(())
     })

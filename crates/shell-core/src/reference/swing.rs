@@ -10,6 +10,10 @@
 //! Errors are the largest |Δθ| over the horizon divided by the amplitude.
 //!
 //! A run whose late amplitude falls below half the reference's is too damped.
+//!
+//! [`run_with`] and [`reference_with`] scale the paper's Young's modulus, for the stability
+//! map against stiffness: the membrane's fastest mode (edge over wave speed √(E/ρ)) sets the
+//! explicit methods' critical step, while the swing itself is set by gravity.
 
 use super::{pin_where, rectangle, Config, Meter, Outcome, Run};
 use crate::{
@@ -81,9 +85,16 @@ struct Setup {
     free: Vec<usize>,
 }
 
-fn setup(edge: f64) -> Setup {
+fn setup(edge: f64, youngs_scale: f64) -> Setup {
     let mesh = rectangle(WIDTH, HEIGHT, edge);
-    let mat = Material::preset("printer-paper").expect("printer-paper");
+    let paper = Material::preset("printer-paper").expect("printer-paper");
+    let mat = Material::new(
+        paper.youngs_modulus() * youngs_scale,
+        paper.poisson_ratio(),
+        paper.thickness(),
+        paper.density(),
+    )
+    .expect("scaled printer paper");
     let opts = ModelOptions {
         gravity: Some(Vec3::new(0.0, 0.0, -9.81)),
         ..ModelOptions::default()
@@ -167,7 +178,12 @@ fn integrate(
 /// The reference trajectory: Newmark (average acceleration) at `dt_ref` on a mesh of edge
 /// `edge`.
 pub fn reference(edge: f64, dt_ref: f64, horizon: f64) -> Trajectory {
-    let mut s = setup(edge);
+    reference_with(edge, dt_ref, horizon, 1.0)
+}
+
+/// [`reference`] for paper whose Young's modulus is scaled by `youngs_scale`.
+pub fn reference_with(edge: f64, dt_ref: f64, horizon: f64, youngs_scale: f64) -> Trajectory {
+    let mut s = setup(edge, youngs_scale);
     let params = SolverParams::new(Integrator::NEWMARK);
     let (tr, err) = integrate(&mut s, &params, dt_ref, horizon, None);
     assert!(err.is_none(), "the swing reference failed: {err:?}");
@@ -179,8 +195,20 @@ pub fn reference(edge: f64, dt_ref: f64, horizon: f64) -> Trajectory {
 /// `temporal`, `spatial`, `amplitude` (late amplitude over the reference's, not an error:
 /// 1 is perfect).
 pub fn run(config: &Config, horizon: f64, same_mesh: &Trajectory, refined: &Trajectory) -> Run {
+    run_with(config, horizon, same_mesh, refined, 1.0)
+}
+
+/// [`run`] for paper whose Young's modulus is scaled by `youngs_scale` (against references
+/// made with the same scale); the scale is recorded as `youngs_scale` among the errors.
+pub fn run_with(
+    config: &Config,
+    horizon: f64,
+    same_mesh: &Trajectory,
+    refined: &Trajectory,
+    youngs_scale: f64,
+) -> Run {
     let mut meter = Meter::start();
-    let mut s = setup(config.edge_length);
+    let mut s = setup(config.edge_length, youngs_scale);
     let (tr, err) = integrate(
         &mut s,
         &config.params(),
@@ -199,6 +227,7 @@ pub fn run(config: &Config, horizon: f64, same_mesh: &Trajectory, refined: &Traj
         ("temporal", tr.distance(same_mesh)),
         ("spatial", same_mesh.distance(refined)),
         ("amplitude", amp_ratio),
+        ("youngs_scale", youngs_scale),
     ];
     let (mesh, pins) = (s.mesh, s.pins);
     meter.finish(
