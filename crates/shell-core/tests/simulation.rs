@@ -23,6 +23,20 @@ fn energy_and_forces(s: &Simulation) -> (f64, Vec<f64>) {
     (e.total(), g.grad)
 }
 
+/// Folds `creases` (cut now, ramped over 1 s), checks the mesh, and counts the vertices that
+/// the cut moved in material space.
+fn cut_counting_moves(s: &mut Simulation, creases: &[CreaseLine]) -> usize {
+    let before = s.mesh().uvs().to_vec();
+    s.fold(creases, 1.0, Ramp::Linear, AngleParam::Theta)
+        .unwrap();
+    s.mesh().validate().unwrap();
+    before
+        .iter()
+        .zip(s.mesh().uvs())
+        .filter(|(a, b)| a != b)
+        .count()
+}
+
 #[test]
 fn cutting_a_crease_into_a_flat_sheet_changes_no_energy_or_force() {
     let mut s = sim(Integrator::BackwardEuler);
@@ -67,8 +81,8 @@ fn moving_vertices_onto_a_crease_in_flat_paper_is_energy_neutral() {
     let v = vec![shell_core::Vec3::zeros(); x.len()];
     s.set_state(x, v).unwrap();
     let (e0, _) = energy_and_forces(&s);
-    let uvs_before = s.mesh().uvs().to_vec();
-    s.fold(
+    let moved = cut_counting_moves(
+        &mut s,
         &[
             CreaseLine {
                 from: [0.0, 0.0],
@@ -81,17 +95,7 @@ fn moving_vertices_onto_a_crease_in_flat_paper_is_energy_neutral() {
                 angle_deg: -90.0,
             },
         ],
-        1.0,
-        Ramp::Linear,
-        AngleParam::Theta,
-    )
-    .unwrap();
-    s.mesh().validate().unwrap();
-    let moved = uvs_before
-        .iter()
-        .zip(s.mesh().uvs())
-        .filter(|(a, b)| a != b)
-        .count();
+    );
     assert!(moved > 0, "no vertex moved onto the diagonals");
     let (e1, g1) = energy_and_forces(&s);
     let d = s.model().material().bending_stiffness();
@@ -138,25 +142,15 @@ fn cutting_a_crease_into_curled_paper_at_rest_changes_no_energy_or_force() {
     let m = s.model().material();
     let scale = m.youngs_modulus() * m.thickness() * 0.01; // membrane force of unit strain on an element
     let f0 = g0.iter().fold(0.0f64, |a, g| a.max(g.abs()));
-    let uvs_before = s.mesh().uvs().to_vec();
-    s.fold(
+    let moved = cut_counting_moves(
+        &mut s,
         &[CreaseLine {
             from: [0.02, 0.0],
             to: [0.08, 0.1],
             angle_deg: -45.0,
         }],
-        1.0,
-        Ramp::Linear,
-        AngleParam::Theta,
-    )
-    .unwrap();
-    s.mesh().validate().unwrap();
+    );
     // Curved faces: the cut may not move a vertex (that would change rest lengths).
-    let moved = uvs_before
-        .iter()
-        .zip(s.mesh().uvs())
-        .filter(|(a, b)| a != b)
-        .count();
     assert_eq!(moved, 0, "vertices of curved paper moved");
     let (e1, g1) = energy_and_forces(&s);
     let f1 = g1.iter().fold(0.0f64, |a, g| a.max(g.abs()));
