@@ -14,7 +14,8 @@ use fold_mesh::{Crease, FoldId, InsertOptions, Mesh, Resolution};
 fn main() {
     let mut rows = Vec::new();
     println!(
-        "{:>8} {:>8} {:>10} {:>12} {:>14} {:>14} {:>12}",
+        "{:>8} {:>8} {:>8} {:>10} {:>12} {:>14} {:>14} {:>12}",
+        "move_rel",
         "faces",
         "crossed",
         "median_us",
@@ -23,7 +24,15 @@ fn main() {
         "clone_us(ref)",
         "validate_us"
     );
-    for target in [1_000usize, 10_000, 100_000] {
+    // The default (vertices near the line move onto it) against no moves, side by side.
+    for (target, move_rel) in [1_000usize, 10_000, 100_000]
+        .into_iter()
+        .flat_map(|t| [(t, 0.25), (t, 0.0)])
+    {
+        let opts = InsertOptions {
+            move_rel,
+            ..InsertOptions::default()
+        };
         // A square of side 1 with about `target` faces: faces ≈ 2 / (h² √3/2).
         let h = (2.0 / (target as f64 * 3f64.sqrt() / 2.0)).sqrt();
         let base = Mesh::rectangle(1.0, 1.0, Resolution::EdgeLength(h)).expect("sheet");
@@ -46,7 +55,7 @@ fn main() {
                     [0.0, 0.4377],
                     [1.0, 0.5621],
                     Crease::new(FoldId(0), 90.0),
-                    &InsertOptions::default(),
+                    &opts,
                 )
                 .expect("fold");
             if warm {
@@ -69,11 +78,11 @@ fn main() {
         base.validate().expect("valid");
         let val_us = t.elapsed().as_secs_f64() * 1e6;
         println!(
-            "{faces:>8} {crossed:>8} {med:>10.1} {:>12.3} {cold_med:>14.1} {clone_us:>14.1} {val_us:>12.1}",
+            "{move_rel:>8} {faces:>8} {crossed:>8} {med:>10.1} {:>12.3} {cold_med:>14.1} {clone_us:>14.1} {val_us:>12.1}",
             med / crossed as f64
         );
         rows.push(format!(
-            "{{\"faces\":{faces},\"crossed_edges\":{crossed},\"median_us\":{med:.3},\"us_per_crossed_edge\":{:.4},\"cold_median_us\":{cold_med:.3},\"reps\":{reps},\"clone_us\":{clone_us:.1},\"validate_us\":{val_us:.1}}}",
+            "{{\"move_rel\":{move_rel},\"faces\":{faces},\"crossed_edges\":{crossed},\"median_us\":{med:.3},\"us_per_crossed_edge\":{:.4},\"cold_median_us\":{cold_med:.3},\"reps\":{reps},\"clone_us\":{clone_us:.1},\"validate_us\":{val_us:.1}}}",
             med / crossed as f64
         ));
     }
