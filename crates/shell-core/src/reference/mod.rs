@@ -251,6 +251,14 @@ pub(crate) fn rectangle(length: f64, width: f64, edge: f64) -> Mesh {
     Mesh::rectangle(length, width, Resolution::EdgeLength(edge)).expect("rectangle mesh")
 }
 
+/// `width` rounded to whole rows of equilateral triangles of edge `h`, so that
+/// [`Mesh::rectangle`] meshes it without squeezing its rows (the hinge energy depends on the
+/// triangles' shape; see [`rollup::strip_width`]).
+pub(crate) fn whole_rows(width: f64, h: f64) -> f64 {
+    let row = h * 3f64.sqrt() / 2.0;
+    (width / row).round().max(1.0) * row
+}
+
 /// Pins every vertex whose rest (u, v) satisfies `f`, at its rest position in the plane.
 pub(crate) fn pin_where(mesh: &Mesh, f: impl Fn([f64; 2]) -> bool) -> Pins {
     let mut pins = Pins::new(mesh.n_vertices());

@@ -49,8 +49,7 @@ fn arc(s: f64, y: f64, phi: f64) -> Vec3 {
 /// elements along L, 9 rows where 8.66 fit made the strip 2 % stiffer, on 31 elements 2.5 %
 /// softer, on 29 elements 8.6 % softer (bending energy at φ = 2π against D·b·φ²/2L).
 pub fn strip_width(h: f64) -> f64 {
-    let row = h * 3f64.sqrt() / 2.0;
-    (WIDTH / row).round().max(1.0) * row
+    super::whole_rows(WIDTH, h)
 }
 
 /// The reference reaction moment and energy for turning `phi` (N·m, J), with D and with
