@@ -55,11 +55,11 @@ fn rollup_to_a_circle() {
     // φ = 2π on 30 elements along L (9 rows of equilateral triangles across), quasi-static
     // in 8 increments. At this curvature the kami strip is a wide plate (Searle parameter
     // b²/(R t) ≈ 560), so it bends nearly cylindrically with the plate stiffness D, as the
-    // issue's EI = D·b says. Measured: energy (bending + membrane) 2.3 % low, moment 1.5 %
-    // low. The bending energy alone is 3.2 % low on 30 elements and 2.1 % low on 60: the
-    // free long edges relax (anticlastically) over a row of elements, wider than the
-    // physical boundary layer √(Rt) ≈ 1 mm; the membrane part (+0.9 %) is the misfit of
-    // holding both ends on the exact arc. 1 % is not reached at a cheap configuration.
+    // issue's EI = D·b says. Measured: energy (bending + membrane) 2.5 % low, moment 1.8 %
+    // low. The bending energy alone is 3.2 % low on 30 elements, 2.1 % low on 60: the free
+    // long edges relax (anticlastically) over a row of elements, wider than the physical
+    // boundary layer √(Rt) ≈ 1 mm; the membrane part (+0.7 %) is the misfit of holding both
+    // ends on the exact arc. 1 % is not reached at a cheap configuration.
     let r = rollup::run(
         std::f64::consts::TAU,
         &cfg(Integrator::QuasiStatic, 1.0 / 8.0, rollup::LENGTH / 30.0),
@@ -73,12 +73,30 @@ fn rollup_to_a_circle() {
         get("energy")
     );
     assert!(
-        get("moment") < 0.02,
+        get("moment") < 0.025,
         "moment off D·bφ/L by {}",
         get("moment")
     );
-    // Closed into a circle of radius L/2π: every free vertex within 3 % of L of it.
-    assert!(get("circle") < 0.03, "circle {}", get("circle"));
+    // Closed into a circle of radius L/2π: every free vertex within 0.5 % of L of it (0.34 %).
+    assert!(get("circle") < 0.005, "circle {}", get("circle"));
+}
+
+/// Regression: the arc that carries the end grip began at x = 0 instead of at the clamp's
+/// inner column (x = one element), so the strip was one element too long for the gap and
+/// buckled into an S at small angles (at φ = 36°: 6.9 % of L off the arc, energy 3× the
+/// reference; at 2π still 2.5 % off the circle).
+#[test]
+fn rollup_at_a_small_angle_stays_on_the_arc() {
+    let r = rollup::run(
+        36f64.to_radians(),
+        &cfg(Integrator::QuasiStatic, 1.0 / 8.0, rollup::LENGTH / 30.0),
+    );
+    show(&r);
+    assert_eq!(r.outcome, Outcome::Stable);
+    let get = |n: &str| r.get(n).unwrap();
+    // Measured 0.05 % of L, and the energy 4.2 % low (the edge layer √(Rt) is 3 mm wide here).
+    assert!(get("circle") < 0.005, "circle {}", get("circle"));
+    assert!(get("energy") < 0.06, "energy off by {}", get("energy"));
 }
 
 #[test]

@@ -29,16 +29,18 @@ pub const LENGTH: f64 = 0.1;
 /// The strip's width (m).
 pub const WIDTH: f64 = 0.025;
 
-/// Where the rest point at arc length `s` from the clamp (negative: inside the clamp; past
-/// L: inside the end grip) goes when the strip between is bent to the arc of turning `phi`.
-fn arc(s: f64, y: f64, phi: f64) -> Vec3 {
+/// Where the rest point (`u`, `y`) goes when the strip from the clamp's inner column at
+/// `u = start` to `start + L` is bent to the arc of turning `phi` (points before `start`:
+/// inside the clamp; past `start + L`: inside the end grip).
+fn arc(u: f64, y: f64, phi: f64, start: f64) -> Vec3 {
+    let s = u - start;
     if phi.abs() < 1e-12 {
-        return Vec3::new(s, y, 0.0);
+        return Vec3::new(u, y, 0.0);
     }
     let r = LENGTH / phi;
     let along = s.clamp(0.0, LENGTH);
     let th = along / r;
-    let p = Vec3::new(r * th.sin(), y, r * (1.0 - th.cos()));
+    let p = Vec3::new(start + r * th.sin(), y, r * (1.0 - th.cos()));
     // Rigid continuation along the tangent beyond either end.
     p + (s - along) * Vec3::new(th.cos(), 0.0, th.sin())
 }
@@ -90,7 +92,7 @@ pub fn run(phi: f64, config: &Config) -> Run {
         let dt = config.dt.min(1.0 - state.t);
         let a = phi * ((state.t + dt) / 1.0).min(1.0);
         for &v in &grip {
-            pins.pin(v, arc(uv[v][0] - h, uv[v][1], a));
+            pins.pin(v, arc(uv[v][0], uv[v][1], a, h));
         }
         match step(&params, &mut model, &mut state, &pins, &sched, dt, &mut ws) {
             Ok(d) => meter.add(&d),
@@ -116,7 +118,7 @@ pub fn run(phi: f64, config: &Config) -> Run {
     let e = model.energy(&state.x).expect("energy");
     let energy_at = |a: f64, model: &mut ShellModel, pins: &mut crate::Pins| -> f64 {
         for &v in &grip {
-            pins.pin(v, arc(uv[v][0] - h, uv[v][1], a));
+            pins.pin(v, arc(uv[v][0], uv[v][1], a, h));
         }
         let mut s = state.clone();
         let qs = crate::SolverParams::new(Integrator::QuasiStatic);
@@ -142,7 +144,7 @@ pub fn run(phi: f64, config: &Config) -> Run {
     // Centre line: distance from the circle of radius L/φ about its centre.
     let circle = if phi.abs() > 1e-12 {
         let r = LENGTH / phi;
-        let centre = Vec3::new(0.0, 0.0, r);
+        let centre = Vec3::new(h, 0.0, r);
         (0..mesh.n_vertices())
             .filter(|&v| !pins.is_pinned(v))
             .map(|v| {
