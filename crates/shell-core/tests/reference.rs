@@ -56,9 +56,9 @@ fn rollup_to_a_circle() {
     // in 8 increments. At this curvature the kami strip is a wide plate (Searle parameter
     // b²/(R t) ≈ 560), so it bends nearly cylindrically with the plate stiffness D, as the
     // issue's EI = D·b says. Measured: energy (bending + membrane) 2.5 % low, moment 1.8 %
-    // low. The bending energy alone is 3.2 % low on 30 elements, 2.1 % low on 60: the free
-    // long edges relax (anticlastically) over a row of elements, wider than the physical
-    // boundary layer √(Rt) ≈ 1 mm; the membrane part (+0.7 %) is the misfit of holding both
+    // low. The bending energy alone is 3.2 % low on 30 elements, 2.1 % low on 60: the outline
+    // carries no hinges (−1.2 % on 9 rows) and the regions next to the clamps are soft (about
+    // −2 %), both O(element size); the membrane part (+0.7 %) is the misfit of holding both
     // ends on the exact arc. 1 % is not reached at a cheap configuration.
     let r = rollup::run(
         std::f64::consts::TAU,
