@@ -58,7 +58,7 @@ fn rollup_to_a_circle() {
     // issue's EI = D·b says. Measured: energy (bending + membrane) 2.5 % low, moment 1.8 %
     // low. The bending energy alone is 3.2 % low on 30 elements, 2.1 % low on 60: the outline
     // carries no hinges (−1.2 % on 9 rows) and the regions next to the clamps are soft (about
-    // −2 %), both O(element size); the membrane part (+0.7 %) is the misfit of holding both
+    // −1.5 %), both O(element size); the membrane part (+0.7 %) is the misfit of holding both
     // ends on the exact arc. 1 % is not reached at a cheap configuration.
     let r = rollup::run(
         std::f64::consts::TAU,
