@@ -23,6 +23,7 @@
 #![warn(missing_docs)]
 
 pub mod assembly;
+mod clamp;
 mod constraints;
 mod diagnostics;
 pub mod energy;

@@ -52,33 +52,51 @@ fn elastica_matches_the_published_values() {
 
 #[test]
 fn rollup_to_a_circle() {
-    // φ = 2π on 30 elements along L (9 rows of equilateral triangles across), quasi-static
-    // in 8 increments. At this curvature the kami strip is a wide plate (Searle parameter
-    // b²/(R t) ≈ 560), so it bends nearly cylindrically with the plate stiffness D, as the
-    // issue's EI = D·b says. Measured: energy (bending + membrane) 2.5 % low, moment 1.8 %
-    // low. The bending energy alone is 3.2 % low on 30 elements, 2.1 % low on 60: the outline
-    // carries no hinges (−1.2 % on 9 rows) and the regions next to the clamps are soft (about
-    // −1.5 %), both O(element size); the membrane part (+0.7 %) is the misfit of holding both
-    // ends on the exact arc. 1 % is not reached at a cheap configuration.
+    // φ = 2π on 20 elements along L, rows across the strip, quasi-static in 4 increments. At
+    // this curvature the kami strip is a wide plate (Searle parameter b²/(R t) ≈ 560), so it
+    // bends nearly cylindrically with the plate stiffness D, as the EI = D·b says.
+    // Measured: moment 0.01 % and energy 0.06 % off, every free vertex within 0.10 % of L of
+    // the circle.
     let r = rollup::run(
         std::f64::consts::TAU,
-        &cfg(Integrator::QuasiStatic, 1.0 / 8.0, rollup::LENGTH / 30.0),
+        &cfg(Integrator::QuasiStatic, 1.0 / 4.0, rollup::LENGTH / 20.0),
     );
     show(&r);
     assert_eq!(r.outcome, Outcome::Stable);
     let get = |n: &str| r.get(n).unwrap();
     assert!(
-        get("energy") < 0.03,
-        "energy off D·bφ²/2L by {}",
-        get("energy")
-    );
-    assert!(
-        get("moment") < 0.025,
+        get("moment") < 0.01,
         "moment off D·bφ/L by {}",
         get("moment")
     );
-    // Closed into a circle of radius L/2π: every free vertex within 0.5 % of L of it (0.34 %).
+    assert!(
+        get("energy") < 0.01,
+        "energy off D·bφ²/2L by {}",
+        get("energy")
+    );
     assert!(get("circle") < 0.005, "circle {}", get("circle"));
+}
+
+/// Regression: the hinges along the clamps' edges were weighted like interior hinges,
+/// though half their stencil lies in the rigid clamp, so the strip was soft by about half an
+/// element per clamp (30 elements: moment 2.9 % low, energy 2.8 % low). Also checks the
+/// rows-along-the-strip mesh, where the outline's missing hinges and chord faces that cannot
+/// all lie on the cylinder leave O(element size) errors (measured: moment 1.4 %, energy
+/// 2.0 % low).
+#[test]
+fn rollup_clamps_are_not_soft_on_either_mesh() {
+    let c = cfg(Integrator::QuasiStatic, 1.0 / 4.0, rollup::LENGTH / 30.0);
+    let across = rollup::run_on(std::f64::consts::TAU, &c, rollup::Rows::Across);
+    let along = rollup::run_on(std::f64::consts::TAU, &c, rollup::Rows::Along);
+    for r in [&across, &along] {
+        show(r);
+        assert_eq!(r.outcome, Outcome::Stable);
+    }
+    // Measured 0.05 % and 0.15 %.
+    assert!(across.get("moment").unwrap() < 0.005);
+    assert!(across.get("energy").unwrap() < 0.005);
+    assert!(along.get("moment").unwrap() < 0.02);
+    assert!(along.get("energy").unwrap() < 0.03);
 }
 
 /// Regression: the arc that carries the end grip began at x = 0 instead of at the clamp's
@@ -89,14 +107,15 @@ fn rollup_to_a_circle() {
 fn rollup_at_a_small_angle_stays_on_the_arc() {
     let r = rollup::run(
         36f64.to_radians(),
-        &cfg(Integrator::QuasiStatic, 1.0 / 8.0, rollup::LENGTH / 30.0),
+        &cfg(Integrator::QuasiStatic, 1.0 / 4.0, rollup::LENGTH / 20.0),
     );
     show(&r);
     assert_eq!(r.outcome, Outcome::Stable);
     let get = |n: &str| r.get(n).unwrap();
-    // Measured 0.05 % of L, and the energy 4.2 % low (the edge layer √(Rt) is 3 mm wide here).
+    // Measured 0.01 % of L, and the energy 1.2 % low: at R = 160 mm the edge layer √(Rt)
+    // is 3 mm of the 23 mm width, so the strip is no longer quite a wide plate.
     assert!(get("circle") < 0.005, "circle {}", get("circle"));
-    assert!(get("energy") < 0.06, "energy off by {}", get("energy"));
+    assert!(get("energy") < 0.03, "energy off by {}", get("energy"));
 }
 
 #[test]

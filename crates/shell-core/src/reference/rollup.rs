@@ -11,11 +11,19 @@
 //! strip would bend with [`FREE_STRIP_STIFFNESS`]` · D` instead (the cantilevers); the
 //! errors against that are reported too (`moment_vs_8_9d`, `energy_vs_8_9d`).
 //!
+//! The strip is meshed with its rows across it ([`Rows::Across`]; [`run_on`] takes the
+//! other way too) and each clamp is one element long; the clamps' faces are rigid, so the
+//! hinges along their edges own only their free face ([`ShellModel::clamp_pinned_faces`]):
+//! weighted like interior hinges they made the strip soft by about half an element per
+//! clamp (on 30 elements: moment 2.9 % low, energy 2.8 % low; re-weighted 0.05 % and 0.15 %).
+//!
 //! The end rotation ramps linearly over the first second (pins follow moving targets);
 //! quasi-static runs take load increments of dt and then settle, dynamic runs settle within
 //! [`MAX_TIME`] s.
 
 use super::{pin_where, rectangle, rel, Config, Meter, Outcome, Run, FREE_STRIP_STIFFNESS};
+use fold_mesh::Mesh;
+
 use crate::{
     step, Integrator, Material, ModelOptions, Schedule, ShellModel, State, Vec3, Workspace,
 };
@@ -45,13 +53,59 @@ fn arc(u: f64, y: f64, phi: f64, start: f64) -> Vec3 {
     p + (s - along) * Vec3::new(th.cos(), 0.0, th.sin())
 }
 
-/// The width of the strip meshed with edge length `h`: [`WIDTH`] rounded to whole rows of
-/// equilateral triangles. The rectangle mesher would otherwise squeeze or stretch its rows to
-/// fit WIDTH (by up to half a row), and the hinge energy is sensitive to that: on 30
-/// elements along L, 9 rows where 8.66 fit made the strip 2 % stiffer, on 31 elements 2.5 %
-/// softer, on 29 elements 8.6 % softer (bending energy at φ = 2π against D·b·φ²/2L).
+/// How the strip's rows of equilateral triangles run.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Default)]
+pub enum Rows {
+    /// Across the strip (the default): a column of edges lies along every generator of the
+    /// bent cylinder, so the mesh can take the exact cylindrical shape (a prism, every face
+    /// unstrained, all the turning at the column edges, the diagonals flat) and the hinge
+    /// energy of that shape is exactly `D κ²/2` per area, up to the outline. What is left to
+    /// measure is the solver, the calibration `k = D/6` and the clamps.
+    #[default]
+    Across,
+    /// Along the strip (what [`fold_mesh::Mesh::rectangle`] gives a long rectangle): every
+    /// edge direction carries some of the bending, the chord faces cannot all lie on the
+    /// cylinder, and the outline edges carry no hinge (an outline triangle keeps 8/9 of its
+    /// energy in this direction). Measured on 30 elements: energy 2.0 % low, moment 1.4 %
+    /// low, both O(element size).
+    Along,
+}
+
+/// The width of the strip meshed with edge length `h` and rows along it: [`WIDTH`] rounded
+/// to whole rows of equilateral triangles. The rectangle mesher would otherwise squeeze or
+/// stretch its rows to fit WIDTH (by up to half a row), and the hinge energy is sensitive to
+/// that: on 30 elements along L, 9 rows where 8.66 fit made the strip 2 % stiffer, on 31
+/// elements 2.5 % softer, on 29 elements 8.6 % softer (bending energy at φ = 2π against
+/// D·b·φ²/2L).
 pub fn strip_width(h: f64) -> f64 {
     super::whole_rows(WIDTH, h)
+}
+
+/// The strip, clamps included, for target edge length `edge`: the mesh and the length of
+/// one element along the strip (each clamp is one element long).
+fn strip_mesh(rows: Rows, edge: f64) -> (Mesh, f64) {
+    match rows {
+        Rows::Along => {
+            let h = LENGTH / (LENGTH / edge).round().max(2.0);
+            (rectangle(LENGTH + 2.0 * h, strip_width(h), h), h)
+        }
+        Rows::Across => {
+            // Rows of height a = √3/2 ℓ along the strip, whole edges ℓ across it.
+            let a = LENGTH / (LENGTH / (edge * 3f64.sqrt() / 2.0)).round().max(2.0);
+            let ell = 2.0 * a / 3f64.sqrt();
+            let b = (WIDTH / ell).round().max(1.0) * ell;
+            let m = rectangle(b, LENGTH + 2.0 * a, ell);
+            // Turn it a quarter (x, y) → (y, b − x): a rotation, so faces stay
+            // counter-clockwise.
+            let uv = m.uvs().iter().map(|p| [p[1], b - p[0]]).collect();
+            let tris: Vec<[u32; 3]> = m
+                .triangles()
+                .iter()
+                .map(|t| t.map(|v| v.idx() as u32))
+                .collect();
+            (Mesh::from_triangles(uv, &tris).expect("strip mesh"), a)
+        }
+    }
 }
 
 /// The reference reaction moment and energy for turning `phi` (N·m, J), with D and with
@@ -62,17 +116,21 @@ pub fn reference(phi: f64, b: f64) -> ((f64, f64), (f64, f64)) {
     (at(d), at(FREE_STRIP_STIFFNESS * d))
 }
 
-/// Runs the roll-up to turning `phi` at `config`. Errors: `moment`, `energy` (against
-/// D; both are the headline), `moment_vs_8_9d`, `energy_vs_8_9d`, and `circle` (largest
-/// distance of a centre-line vertex from the arc of radius L/φ, over L).
+/// Runs the roll-up to turning `phi` at `config` on rows across the strip ([`Rows::Across`]).
+/// Errors: `moment`, `energy` (against D; both are the headline), `moment_vs_8_9d`,
+/// `energy_vs_8_9d`, and `circle` (largest distance of a free vertex from the arc of radius
+/// L/φ, over L).
 pub fn run(phi: f64, config: &Config) -> Run {
-    let meter = Meter::start();
-    let mut meter = meter;
+    run_on(phi, config, Rows::Across)
+}
+
+/// [`run`] with the strip's rows running as `rows` says. The clamps' faces are pinned rigid
+/// and their hinges re-weighted ([`ShellModel::clamp_pinned_faces`]).
+pub fn run_on(phi: f64, config: &Config, rows: Rows) -> Run {
+    let mut meter = Meter::start();
     let mat = Material::preset("kami").expect("kami");
-    let n = (LENGTH / config.edge_length).round().max(2.0);
-    let h = LENGTH / n;
-    let b = strip_width(h);
-    let mesh = rectangle(LENGTH + 2.0 * h, b, h);
+    let (mesh, h) = strip_mesh(rows, config.edge_length);
+    let b = mesh.uv_bounds().1[1];
     let mut model = ShellModel::new(&mesh, &mat, &ModelOptions::default()).expect("model");
     let mut state = State::flat(&mesh);
     let tol = 1e-9 * LENGTH;
@@ -83,6 +141,7 @@ pub fn run(phi: f64, config: &Config) -> Run {
         .map(|v| v.idx())
         .collect();
     let uv = mesh.uvs().to_vec();
+    model.clamp_pinned_faces(&pins);
     let params = config.params();
     let mut ws = Workspace::new();
     let sched = Schedule::new();
