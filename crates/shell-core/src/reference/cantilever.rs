@@ -1,6 +1,6 @@
 //! A strip clamped at one end (two columns of vertices, so the clamp holds the slope too)
 //! and bent by its own weight or by a tip load, against the inextensible
-//! [`elastica`](super::elastica::elastica).
+//! [`elastica`](super::elastica::elastica()).
 //!
 //! The strip: kami, length L (free, from the clamp's inner column to the tip), width L/4,
 //! edge length `config.edge_length`. Self-weight: L is chosen so that `w = qL³/(D b)`

@@ -181,7 +181,7 @@ pub fn reference(edge: f64, dt_ref: f64, horizon: f64) -> Trajectory {
     reference_with(edge, dt_ref, horizon, 1.0)
 }
 
-/// [`reference`] for paper whose Young's modulus is scaled by `youngs_scale`.
+/// [`reference()`] for paper whose Young's modulus is scaled by `youngs_scale`.
 pub fn reference_with(edge: f64, dt_ref: f64, horizon: f64, youngs_scale: f64) -> Trajectory {
     let mut s = setup(edge, youngs_scale);
     let params = SolverParams::new(Integrator::NEWMARK);

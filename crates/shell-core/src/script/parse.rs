@@ -9,7 +9,7 @@ use crate::{Integrator, Material};
 /// A script problem, with where it is.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ScriptError {
-    /// The file (or "<script>").
+    /// The file (or `"<script>"`).
     pub file: String,
     /// 1-based line, when known.
     pub line: Option<usize>,
