@@ -7,7 +7,7 @@
 //! `bench/charts/pareto-<problem>.png` (error against wall time, Pareto front joined),
 //! `bench/charts/stability.png` (dt against edge length per integrator on the swing) and
 //! `bench/charts/accuracy-vs-dofs.png`. `quick` (or `SPEED_ACCURACY_QUICK=1`) runs a
-//! subset. Charts need a TrueType font: DejaVu Sans from the system, or the file named by
+//! subset and writes `*_quick.*` results and `bench/charts/quick/` (neither is committed). Charts need a TrueType font: DejaVu Sans from the system, or the file named by
 //! `SPEED_ACCURACY_FONT`; without one the charts are skipped.
 
 #[path = "../../../bench/machine.rs"]
@@ -249,7 +249,7 @@ fn main() {
     write_results(&runs, &headlines, total, quick);
     match load_font() {
         Some(()) => {
-            if let Err(e) = charts(&runs) {
+            if let Err(e) = charts(&runs, if quick { "quick/" } else { "" }) {
                 eprintln!("charts: {e}");
             }
         }
@@ -422,9 +422,12 @@ fn png(
         draw(root.clone())?;
         root.present().map_err(|e| e.to_string())?;
     }
-    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../bench/charts");
-    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
-    let file = std::fs::File::create(format!("{dir}/{name}.png")).map_err(|e| e.to_string())?;
+    let path = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../bench/charts"))
+        .join(format!("{name}.png"));
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    }
+    let file = std::fs::File::create(&path).map_err(|e| e.to_string())?;
     let mut enc = png::Encoder::new(std::io::BufWriter::new(file), W, H);
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
@@ -443,7 +446,38 @@ fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
     }
 }
 
-fn charts(runs: &[Run]) -> Result<(), String> {
+type LogLogChart<'a, 'b> =
+    ChartContext<'a, BitMapBackend<'b>, Cartesian2d<LogCoord<f64>, LogCoord<f64>>>;
+
+/// A log–log chart of relative error (errors below 10⁻⁶ are drawn at 10⁻⁶ by the callers)
+/// against what `x_desc` names, its axes drawn.
+fn error_chart<'a, 'b>(
+    root: &'a DrawingArea<BitMapBackend<'b>, plotters::coord::Shift>,
+    caption: &str,
+    (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
+    x_desc: &str,
+    x_label: fn(&f64) -> String,
+) -> Result<LogLogChart<'a, 'b>, String> {
+    let mut c = ChartBuilder::on(root)
+        .caption(caption, ("sans-serif", 22))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x.log_scale(), y.log_scale())
+        .map_err(|e| e.to_string())?;
+    c.configure_mesh()
+        .x_label_formatter(&x_label)
+        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .x_desc(x_desc)
+        .y_desc("relative error")
+        .draw()
+        .map_err(|e| e.to_string())?;
+    Ok(c)
+}
+
+/// Draws every chart; `prefix` goes before each file name (`quick/` keeps a quick run's
+/// charts apart from the committed ones).
+fn charts(runs: &[Run], prefix: &str) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<_>| e.to_string();
     for p in problems(runs).iter().filter(|p| !map_only(p)) {
         let rs: Vec<&Run> = runs
@@ -465,21 +499,14 @@ fn charts(runs: &[Run]) -> Result<(), String> {
             })
             .collect();
         front.sort_by(|a, b| a.wall_seconds.total_cmp(&b.wall_seconds));
-        png(&format!("pareto-{p}"), |root| {
-            let mut c = ChartBuilder::on(&root)
-                .caption(format!("{p}: error against wall time"), ("sans-serif", 22))
-                .margin(10)
-                .x_label_area_size(40)
-                .y_label_area_size(60)
-                .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
-                .map_err(e)?;
-            c.configure_mesh()
-                .x_label_formatter(&|v| format!("{v:.1e}"))
-                .y_label_formatter(&|v| format!("{v:.0e}"))
-                .x_desc("wall time (s)")
-                .y_desc("relative error")
-                .draw()
-                .map_err(e)?;
+        png(&format!("{prefix}pareto-{p}"), |root| {
+            let mut c = error_chart(
+                &root,
+                &format!("{p}: error against wall time"),
+                (x0..x1, y0..y1),
+                "wall time (s)",
+                |v| format!("{v:.1e}"),
+            )?;
             c.draw_series(LineSeries::new(
                 front.iter().map(|r| (r.wall_seconds, r.error.max(1e-6))),
                 BLACK.stroke_width(2),
@@ -529,7 +556,7 @@ fn charts(runs: &[Run]) -> Result<(), String> {
         .filter(|r| r.problem == "swing" || r.problem == "swing-explicit")
         .collect();
     stability_map(
-        "stability",
+        &format!("{prefix}stability"),
         &swing,
         |r| r.config.edge_length,
         "edge (m)",
@@ -541,7 +568,7 @@ fn charts(runs: &[Run]) -> Result<(), String> {
         .collect();
     if !stiff.is_empty() {
         stability_map(
-            "stability-stiffness",
+            &format!("{prefix}stability-stiffness"),
             &stiff,
             |r| r.get("youngs_scale").unwrap_or(f64::NAN),
             "E / E(printer paper)",
@@ -550,7 +577,7 @@ fn charts(runs: &[Run]) -> Result<(), String> {
     }
 
     // Accuracy against degrees of freedom: the least error per problem and mesh.
-    png("accuracy-vs-dofs", |root| {
+    png(&format!("{prefix}accuracy-vs-dofs"), |root| {
         let ps: Vec<String> = problems(runs)
             .into_iter()
             .filter(|p| !map_only(p))
@@ -561,20 +588,13 @@ fn charts(runs: &[Run]) -> Result<(), String> {
             .collect();
         let (x0, x1) = bounds(rs.iter().map(|r| r.dofs as f64));
         let (y0, y1) = bounds(rs.iter().map(|r| r.error.max(1e-6)));
-        let mut c = ChartBuilder::on(&root)
-            .caption("least error against degrees of freedom", ("sans-serif", 22))
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())
-            .map_err(e)?;
-        c.configure_mesh()
-            .x_label_formatter(&|v| format!("{v:.0}"))
-            .y_label_formatter(&|v| format!("{v:.0e}"))
-            .x_desc("degrees of freedom")
-            .y_desc("relative error")
-            .draw()
-            .map_err(e)?;
+        let mut c = error_chart(
+            &root,
+            "least error against degrees of freedom",
+            (x0..x1, y0..y1),
+            "degrees of freedom",
+            |v| format!("{v:.0}"),
+        )?;
         for (i, p) in ps.iter().enumerate() {
             let mut pts: Vec<(f64, f64)> = Vec::new();
             for r in rs.iter().filter(|r| &r.problem == p) {
