@@ -1,17 +1,17 @@
 """Ctrl-C during a long step raises KeyboardInterrupt promptly, with the last whole step's
-state (the loop runs without the GIL and polls for signals)."""
+state (the loop runs without the GIL and polls for signals).
+
+The child raises SIGINT in itself from a timer thread (`signal.raise_signal`, which every
+platform has), half a second into the long step: the same C-level handler a terminal's Ctrl-C
+reaches, with no need to signal another process."""
 
 from __future__ import annotations
 
-import signal
 import subprocess
 import sys
-import time
-
-import pytest
 
 CHILD = r"""
-import sys, time
+import signal, sys, threading, time
 import numpy as np
 import shellfold
 
@@ -19,6 +19,7 @@ s = shellfold.Sheet.rectangle(0.15, 0.15, "kami", edge_length=0.01, dt=0.01)
 s.fold("left-mid", "right-mid", 90, 100.0)
 s.step(1)
 print("stepping", flush=True)
+threading.Timer(0.5, signal.raise_signal, (signal.SIGINT,)).start()
 t0 = time.perf_counter()
 try:
     s.step(100000)  # about an hour
@@ -31,7 +32,6 @@ except KeyboardInterrupt:
 """
 
 
-@pytest.mark.skipif(sys.platform == "win32", reason="SIGINT to a child process")
 def test_ctrl_c_interrupts_a_long_step() -> None:
     p = subprocess.Popen(
         [sys.executable, "-c", CHILD], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
@@ -39,8 +39,6 @@ def test_ctrl_c_interrupts_a_long_step() -> None:
     try:
         assert p.stdout is not None
         assert p.stdout.readline().strip() == "stepping"
-        time.sleep(0.5)
-        p.send_signal(signal.SIGINT)
         out, err = p.communicate(timeout=120)
     finally:
         p.kill()
