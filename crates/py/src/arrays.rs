@@ -66,25 +66,9 @@ pub(crate) fn float_rows<const C: usize>(
         )));
     }
     check_shape(&arr, what, rows, C)?;
-    let typed = arr
-        .cast::<PyArray2<f64>>()
-        .map_err(|_| PyTypeError::new_err(format!("{what}: cannot read as float64")))?;
-    let ro = typed.try_readonly()?;
-    let view = ro.as_array();
-    let mut out = Vec::with_capacity(view.nrows());
-    for (i, row) in view.rows().into_iter().enumerate() {
-        let mut r = [0.0; C];
-        for (k, &v) in row.iter().enumerate() {
-            if !v.is_finite() {
-                return Err(PyValueError::new_err(format!(
-                    "{what}[{i}, {k}] = {v} is not finite"
-                )));
-            }
-            r[k] = v;
-        }
-        out.push(r);
-    }
-    Ok(out)
+    convert_rows(arr.as_any(), what, "float64", "is not finite", |v: f64| {
+        v.is_finite().then_some(v)
+    })
 }
 
 /// An integer array of shape `(N, C)` as rows of u32 (any integer dtype; values must lie in
@@ -120,6 +104,28 @@ where
     u32: TryFrom<T>,
 {
     let typed = arr.call_method1("astype", (dtype,))?;
+    convert_rows(
+        &typed,
+        what,
+        dtype,
+        "is not a valid vertex index",
+        |v: T| u32::try_from(v).ok(),
+    )
+}
+
+/// Reads the `(N, C)` array `typed` of element type `T` (named `dtype`) row by row, each
+/// value through `convert`; a value it rejects is a `ValueError` "`what`[i, k] = v `why`".
+fn convert_rows<T, U, const C: usize>(
+    typed: &Bound<'_, PyAny>,
+    what: &str,
+    dtype: &str,
+    why: &str,
+    convert: impl Fn(T) -> Option<U>,
+) -> PyResult<Vec<[U; C]>>
+where
+    T: numpy::Element + Copy + std::fmt::Display,
+    U: Copy + Default,
+{
     let typed = typed
         .cast::<PyArray2<T>>()
         .map_err(|_| PyTypeError::new_err(format!("{what}: cannot read as {dtype}")))?;
@@ -127,13 +133,10 @@ where
     let view = ro.as_array();
     let mut out = Vec::with_capacity(view.nrows());
     for (i, row) in view.rows().into_iter().enumerate() {
-        let mut r = [0u32; C];
+        let mut r = [U::default(); C];
         for (k, &v) in row.iter().enumerate() {
-            r[k] = u32::try_from(v).map_err(|_| {
-                PyValueError::new_err(format!(
-                    "{what}[{i}, {k}] = {v} is not a valid vertex index"
-                ))
-            })?;
+            r[k] = convert(v)
+                .ok_or_else(|| PyValueError::new_err(format!("{what}[{i}, {k}] = {v} {why}")))?;
         }
         out.push(r);
     }
