@@ -328,7 +328,12 @@ impl Simulation {
         };
         let (from, to) = (c.from, c.to);
         let crease = Crease::new(id, c.angle_deg);
-        let movable = self.movable_vertices();
+        // With moves off the filter is never asked: skip the scan.
+        let movable = if opts.move_rel > 0.0 {
+            self.movable_vertices()
+        } else {
+            Vec::new()
+        };
         self.surgery(|m| {
             let mut flips = |_: &Mesh, _: EdgeId| true;
             let mut moves = |_: &Mesh, v: fold_mesh::VertexId, _: [f64; 2]| {

@@ -303,8 +303,7 @@ impl Mesh {
             let tol = snap * self.vertex_scale(cur);
             // (a) An existing edge along the line.
             let mut best: Option<(f64, crate::HalfedgeId)> = None;
-            let outgoing: Vec<_> = self.outgoing(cur).collect();
-            for h in outgoing {
+            for h in self.outgoing(cur) {
                 let w = self.head(h);
                 let pw = self.uv(w);
                 // Strictly between here and the end (which sits at s = 1).
@@ -314,11 +313,17 @@ impl Mesh {
                 // the rest of the line running off or along the paper's edge.
                 let interior =
                     !self.is_boundary_edge(h.edge()) && (w == vq || !self.is_boundary_vertex(w));
-                let near = ahead
-                    && (off(pw) <= tol
-                        || (off(pw) <= mrel * self.vertex_scale(w)
-                            && self.may_move(w, foot(pw), moves)));
-                if interior && (w == vq || near) {
+                if !interior {
+                    continue;
+                }
+                // The end, or a vertex near the line ahead (the move checks last: they are the
+                // costly part).
+                let candidate = w == vq
+                    || (ahead
+                        && (off(pw) <= tol
+                            || (off(pw) <= mrel * self.vertex_scale(w)
+                                && self.may_move(w, foot(pw), moves))));
+                if candidate {
                     let dir = sub(pw, self.uv(cur));
                     let cosang = dot(dir, d) / (norm(dir) * len);
                     let score = if w == vq { 2.0 } else { cosang };

@@ -251,12 +251,11 @@ pub(crate) fn rectangle(length: f64, width: f64, edge: f64) -> Mesh {
     Mesh::rectangle(length, width, Resolution::EdgeLength(edge)).expect("rectangle mesh")
 }
 
-/// `width` rounded to whole rows of equilateral triangles of edge `h`, so that
-/// [`Mesh::rectangle`] meshes it without squeezing its rows (the hinge energy depends on the
-/// triangles' shape; see [`rollup::strip_width`]).
-pub(crate) fn whole_rows(width: f64, h: f64) -> f64 {
-    let row = h * 3f64.sqrt() / 2.0;
-    (width / row).round().max(1.0) * row
+/// `len` rounded to a whole number (at least one) of `step`s: a strip's width in whole rows
+/// or edges, so that [`Mesh::rectangle`] meshes it without squeezing its triangles (the hinge
+/// energy depends on their shape; see [`rollup::Rows`]).
+pub(crate) fn whole_steps(len: f64, step: f64) -> f64 {
+    (len / step).round().max(1.0) * step
 }
 
 /// Pins every vertex whose rest (u, v) satisfies `f`, at its rest position in the plane.

@@ -21,7 +21,9 @@
 //! quasi-static runs take load increments of dt and then settle, dynamic runs settle within
 //! [`MAX_TIME`] s.
 
-use super::{pin_where, rectangle, rel, Config, Meter, Outcome, Run, FREE_STRIP_STIFFNESS};
+use super::{
+    pin_where, rectangle, rel, whole_steps, Config, Meter, Outcome, Run, FREE_STRIP_STIFFNESS,
+};
 use fold_mesh::Mesh;
 
 use crate::{
@@ -71,29 +73,25 @@ pub enum Rows {
     Along,
 }
 
-/// The width of the strip meshed with edge length `h` and rows along it: [`WIDTH`] rounded
-/// to whole rows of equilateral triangles. The rectangle mesher would otherwise squeeze or
-/// stretch its rows to fit WIDTH (by up to half a row), and the hinge energy is sensitive to
-/// that: on 30 elements along L, 9 rows where 8.66 fit made the strip 2 % stiffer, on 31
-/// elements 2.5 % softer, on 29 elements 8.6 % softer (bending energy at φ = 2π against
-/// D·b·φ²/2L).
-pub fn strip_width(h: f64) -> f64 {
-    super::whole_rows(WIDTH, h)
-}
-
 /// The strip, clamps included, for target edge length `edge`: the mesh and the length of
 /// one element along the strip (each clamp is one element long).
 fn strip_mesh(rows: Rows, edge: f64) -> (Mesh, f64) {
     match rows {
         Rows::Along => {
+            // WIDTH in whole rows: the rectangle mesher would otherwise squeeze or stretch
+            // its rows to fit (by up to half a row), and the hinge energy is sensitive to
+            // that: on 30 elements along L, 9 rows where 8.66 fit made the strip 2 % stiffer,
+            // on 31 elements 2.5 % softer, on 29 elements 8.6 % softer (bending energy at
+            // φ = 2π against D·b·φ²/2L).
             let h = LENGTH / (LENGTH / edge).round().max(2.0);
-            (rectangle(LENGTH + 2.0 * h, strip_width(h), h), h)
+            let b = whole_steps(WIDTH, h * 3f64.sqrt() / 2.0);
+            (rectangle(LENGTH + 2.0 * h, b, h), h)
         }
         Rows::Across => {
             // Rows of height a = √3/2 ℓ along the strip, whole edges ℓ across it.
             let a = LENGTH / (LENGTH / (edge * 3f64.sqrt() / 2.0)).round().max(2.0);
             let ell = 2.0 * a / 3f64.sqrt();
-            let b = (WIDTH / ell).round().max(1.0) * ell;
+            let b = whole_steps(WIDTH, ell);
             let m = rectangle(b, LENGTH + 2.0 * a, ell);
             // Turn it a quarter (x, y) → (y, b − x): a rotation, so faces stay
             // counter-clockwise.

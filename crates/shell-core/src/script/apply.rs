@@ -230,13 +230,19 @@ pub fn pin_points(
         let v = sim.add_vertex(xy)?;
         let uv = sim.mesh().uv(v);
         let sel = move |u: [f64; 2]| (u[0] - uv[0]).abs() <= tol && (u[1] - uv[1]).abs() <= tol;
-        k += if on {
-            sim.pin_where(sel)
-        } else {
-            sim.unpin_where(sel)
-        };
+        k += set_pinned(sim, sel, on);
     }
     Ok(k)
+}
+
+/// Pins (`on`, where they are now) or releases the vertices `sel` selects; how many it
+/// selected.
+fn set_pinned(sim: &mut Simulation, sel: impl Fn([f64; 2]) -> bool, on: bool) -> usize {
+    if on {
+        sim.pin_where(sel)
+    } else {
+        sim.unpin_where(sel)
+    }
 }
 
 /// Pins (`on`) or releases every vertex within 10⁻⁶ `scale` of the segment `a`–`b` of the
@@ -255,11 +261,7 @@ pub fn pin_segment(sim: &mut Simulation, a: [f64; 2], b: [f64; 2], scale: f64, o
         let c = [a[0] + t * d[0], a[1] + t * d[1]];
         ((u[0] - c[0]).powi(2) + (u[1] - c[1]).powi(2)).sqrt() <= band
     };
-    if on {
-        sim.pin_where(sel)
-    } else {
-        sim.unpin_where(sel)
-    }
+    set_pinned(sim, sel, on)
 }
 
 /// Pins (`on`) or releases every vertex in the axis-aligned rectangle `lo`–`hi` of the flat
@@ -270,9 +272,5 @@ pub fn pin_region(sim: &mut Simulation, lo: [f64; 2], hi: [f64; 2], scale: f64, 
     let sel = move |u: [f64; 2]| {
         u[0] >= lo[0] - tol && u[0] <= hi[0] + tol && u[1] >= lo[1] - tol && u[1] <= hi[1] + tol
     };
-    if on {
-        sim.pin_where(sel)
-    } else {
-        sim.unpin_where(sel)
-    }
+    set_pinned(sim, sel, on)
 }
