@@ -1,4 +1,4 @@
-//! What every benchmark records about where it ran: the commit and the CPU. Included by the
+//! What every benchmark records about where it ran: the commit, the CPU and its cores. Included by the
 //! bench targets of each crate (`#[path = ".../bench/machine.rs"] mod machine;`).
 
 /// The short hash of HEAD, or "" outside a git checkout.
@@ -23,4 +23,10 @@ pub fn cpu() -> String {
                 .map(|v| v.trim().to_string())
         })
         .unwrap_or_default()
+}
+
+/// The cores this process may use, or 0 where that is unknown.
+#[allow(dead_code)] // not every bench that includes this file records it
+pub fn cores() -> usize {
+    std::thread::available_parallelism().map_or(0, |n| n.get())
 }

@@ -153,10 +153,10 @@ fn main() {
 
     let commit = machine::commit();
     let cpu = machine::cpu();
-    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let cores = machine::cores();
     let json = serde_json::json!({
         "bench": "render",
-        "commit": commit.trim(),
+        "commit": commit,
         "cpu": cpu,
         "cores": cores,
         "adapter": renderer.adapter_info(),

@@ -90,7 +90,7 @@ fn main() {
     let cpu = machine::cpu();
     let json = format!(
         "{{\"bench\":\"insert_fold\",\"commit\":\"{}\",\"cpu\":\"{}\",\"rows\":[{}]}}\n",
-        commit.trim(),
+        commit,
         cpu.replace('"', "'"),
         rows.join(",")
     );

@@ -180,7 +180,7 @@ fn main() {
         .collect();
     let json = format!(
         "{{\"bench\":\"solver_step\",\"commit\":\"{}\",\"cpu\":\"{}\",\"dt\":{},\"fold\":\"diagonal valley 170° over 1 s, kami 0.15 m\",\"rows\":[{}]}}\n",
-        commit.trim(),
+        commit,
         cpu.replace('"', "'"),
         1.0 / 60.0,
         body.join(",")

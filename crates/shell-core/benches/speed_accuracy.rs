@@ -185,57 +185,57 @@ fn main() {
     let fine_edge = edges.iter().copied().fold(f64::INFINITY, f64::min) / 4.0;
     let fine = swing::reference(fine_edge, dt_ref, swing::HORIZON);
     let explicit_dts = [1e-6, 4e-6, 1.6e-5, 6.4e-5, 2.56e-4, 1e-3];
+    let implicit = [be, Integrator::NEWMARK, Integrator::NEWMARK_DAMPED];
+    let explicit = [Integrator::ExplicitEuler, Integrator::SymplecticEuler];
+    let explicit_horizon = |dt: f64| swing::HORIZON.min(4000.0 * dt);
+    // The reference on the stiffness map's mesh at full stiffness, kept from this loop.
+    let map_edge = 0.01;
+    let mut same_at_map_edge = None;
     for &edge in edges {
         let same = swing::reference(edge, dt_ref, swing::HORIZON);
         for &dt in dts {
-            for integ in [be, Integrator::NEWMARK, Integrator::NEWMARK_DAMPED] {
+            for integ in implicit {
                 let r = swing::run(&cfg(integ, dt, edge, true), swing::HORIZON, &same, &fine);
                 push(r, &mut runs);
             }
         }
         if !quick {
             for &dt in &explicit_dts {
-                for integ in [Integrator::ExplicitEuler, Integrator::SymplecticEuler] {
-                    let horizon = swing::HORIZON.min(4000.0 * dt);
-                    let mut r = swing::run(&cfg(integ, dt, edge, true), horizon, &same, &fine);
+                for integ in explicit {
+                    let c = cfg(integ, dt, edge, true);
+                    let mut r = swing::run(&c, explicit_horizon(dt), &same, &fine);
                     r.problem = "swing-explicit".into();
                     push(r, &mut runs);
                 }
             }
+        }
+        if edge == map_edge {
+            same_at_map_edge = Some(same);
         }
     }
     // Stability against stiffness: the swing on 10 mm edges with the paper's Young's modulus
     // scaled, every integrator over the implicit and the explicit steps (explicit: at most
     // 4000 steps). Errors against Newmark at dt_ref with the same stiffness and mesh.
     if !quick {
-        let edge = 0.01;
         for scale in [1e-4, 1e-2, 1.0] {
-            let same = swing::reference_with(edge, dt_ref, swing::HORIZON, scale);
-            for &dt in dts.iter().chain(&explicit_dts) {
-                for integ in [
-                    be,
-                    Integrator::NEWMARK,
-                    Integrator::NEWMARK_DAMPED,
-                    Integrator::ExplicitEuler,
-                    Integrator::SymplecticEuler,
-                ] {
-                    let explicit = matches!(
-                        integ,
-                        Integrator::ExplicitEuler | Integrator::SymplecticEuler
-                    );
-                    if explicit != explicit_dts.contains(&dt) {
-                        continue;
-                    }
-                    let horizon = if explicit {
-                        swing::HORIZON.min(4000.0 * dt)
-                    } else {
-                        swing::HORIZON
-                    };
-                    let c = cfg(integ, dt, edge, true);
-                    let mut r = swing::run_with(&c, horizon, &same, &same, scale);
-                    r.problem = "swing-stiffness".into();
-                    push(r, &mut runs);
-                }
+            let kept = if scale == 1.0 {
+                same_at_map_edge.take()
+            } else {
+                None
+            };
+            let same = kept
+                .unwrap_or_else(|| swing::reference_with(map_edge, dt_ref, swing::HORIZON, scale));
+            let implicit_points = dts
+                .iter()
+                .flat_map(|&dt| implicit.map(|i| (i, dt, swing::HORIZON)));
+            let explicit_points = explicit_dts
+                .iter()
+                .flat_map(|&dt| explicit.map(|i| (i, dt, explicit_horizon(dt))));
+            for (integ, dt, horizon) in implicit_points.chain(explicit_points) {
+                let c = cfg(integ, dt, map_edge, true);
+                let mut r = swing::run_with(&c, horizon, &same, &same, scale);
+                r.problem = "swing-stiffness".into();
+                push(r, &mut runs);
             }
         }
     }
@@ -310,19 +310,10 @@ fn headlines(runs: &[Run]) -> Vec<String> {
         .collect()
 }
 
-fn machine() -> (String, String) {
-    let commit = machine::commit();
-    let cpu = machine::cpu();
-    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
-    (commit.trim().to_string(), format!("{cpu}, {cores} cores"))
-}
-
 fn write_results(runs: &[Run], headlines: &[String], total: f64, quick: bool) {
-    let (commit, cpu) = machine();
     let mut csv = String::from(
         "problem,integrator,dt,edge_length,reuse,outcome,error,wall_s,steps,newton,cg,factorizations,rejected,dofs,vertices,peak_rss_bytes,errors\n",
     );
-    let mut rows = Vec::new();
     for r in runs {
         let errs: Vec<String> = r
             .errors
@@ -350,48 +341,47 @@ fn write_results(runs: &[Run], headlines: &[String], total: f64, quick: bool) {
             r.peak_rss.unwrap_or(0),
             errs.join(";")
         );
-        let num = |x: f64| {
-            if x.is_finite() {
-                format!("{x:.6e}")
-            } else {
-                "null".into()
-            }
-        };
-        let errs: Vec<String> = r
-            .errors
-            .iter()
-            .map(|(n, e)| format!("\"{n}\":{}", num(*e)))
-            .collect();
-        rows.push(format!(
-            "{{\"problem\":\"{}\",\"integrator\":\"{}\",\"dt\":{},\"edge_length\":{},\"reuse\":{},\"outcome\":\"{}\",\"error\":{},\"errors\":{{{}}},\"wall_s\":{:.4},\"steps\":{},\"newton\":{},\"cg\":{},\"factorizations\":{},\"rejected\":{},\"dofs\":{},\"peak_rss_bytes\":{}}}",
-            r.problem,
-            r.config.integrator.name(),
-            num(r.config.dt),
-            num(r.config.edge_length),
-            r.config.reuse,
-            r.outcome.name(),
-            num(r.error),
-            errs.join(","),
-            r.wall_seconds,
-            r.steps,
-            r.newton,
-            r.cg,
-            r.factorizations,
-            r.rejected,
-            r.dofs,
-            r.peak_rss.map_or("null".into(), |b| b.to_string())
-        ));
     }
-    let heads: Vec<String> = headlines
+    // serde_json writes non-finite numbers (a diverged run's error) as null.
+    let rows: Vec<serde_json::Value> = runs
         .iter()
-        .map(|h| format!("\"{}\"", h.replace('"', "'")))
+        .map(|r| {
+            let errors: serde_json::Map<String, serde_json::Value> = r
+                .errors
+                .iter()
+                .map(|(n, e)| (n.to_string(), serde_json::json!(e)))
+                .collect();
+            serde_json::json!({
+                "problem": r.problem,
+                "integrator": r.config.integrator.name(),
+                "dt": r.config.dt,
+                "edge_length": r.config.edge_length,
+                "reuse": r.config.reuse,
+                "outcome": r.outcome.name(),
+                "error": r.error,
+                "errors": errors,
+                "wall_s": r.wall_seconds,
+                "steps": r.steps,
+                "newton": r.newton,
+                "cg": r.cg,
+                "factorizations": r.factorizations,
+                "rejected": r.rejected,
+                "dofs": r.dofs,
+                "peak_rss_bytes": r.peak_rss,
+            })
+        })
         .collect();
-    let json = format!(
-        "{{\"bench\":\"speed_accuracy\",\"commit\":\"{commit}\",\"cpu\":\"{}\",\"quick\":{quick},\"total_s\":{total:.1},\"peak_memory\":\"VmHWM of the process after resetting it per run (clear_refs)\",\"headlines\":[{}],\"rows\":[{}]}}\n",
-        cpu.replace('"', "'"),
-        heads.join(","),
-        rows.join(",\n")
-    );
+    let json = serde_json::json!({
+        "bench": "speed_accuracy",
+        "commit": machine::commit(),
+        "cpu": format!("{}, {} cores", machine::cpu(), machine::cores()),
+        "quick": quick,
+        "total_s": total,
+        "peak_memory": "VmHWM of the process after resetting it per run (clear_refs)",
+        "headlines": headlines,
+        "rows": rows,
+    });
+    let json = serde_json::to_string_pretty(&json).unwrap_or_default() + "\n";
     let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../bench/results");
     let suffix = if quick { "_quick" } else { "" };
     if std::fs::create_dir_all(dir).is_ok() {
