@@ -7,11 +7,11 @@
 //! targets it can reach, and creases that would be cut into folded paper next to vertices
 //! are cut while the sheet is flat (see the comments in the assets).
 
-mod common;
-
 use std::path::{Path, PathBuf};
 
 use prost::Message as _;
+
+use crate::common;
 use shellfold_cli::record::messages::{Diagnostics, Edges, SceneUpdate, State, Topology};
 
 fn asset(name: &str) -> PathBuf {

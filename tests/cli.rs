@@ -1,16 +1,12 @@
 //! The `shellfold` command line end to end, through the same `run` the binary calls.
 
-mod common;
-
 use std::path::PathBuf;
 
+use crate::common;
+
+/// Origami Simulator's crease patterns, kept in the repository.
 fn patterns() -> PathBuf {
-    std::env::var_os("SHELLFOLD_PATTERNS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-                .join("../../shared/patterns/origami-simulator")
-        })
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../assets/patterns/origami-simulator")
 }
 
 fn run(args: &[&str]) -> (u8, String, String) {

@@ -19,9 +19,12 @@ pyo3::create_exception!(
 /// prints, which names the crease, the point or the time of the failure).
 pub(crate) fn sim_error(e: &SimError) -> PyErr {
     match e {
-        SimError::Step(StepError::Diverged { .. }) => SimulationError::new_err(e.to_string()),
+        SimError::Step(StepError::Diverged { .. } | StepError::Model(_) | StepError::Linear(_)) => {
+            SimulationError::new_err(e.to_string())
+        }
         SimError::Interrupted => PyKeyboardInterrupt::new_err("interrupted"),
         SimError::Surgery { .. }
+        | SimError::Vertex { .. }
         | SimError::Invalid(_)
         | SimError::Model(_)
         | SimError::Step(StepError::Invalid(_)) => PyValueError::new_err(e.to_string()),

@@ -143,13 +143,7 @@ fn extract_points(obj: &Bound<'_, PyAny>) -> PyResult<Vec<PointArg>> {
 }
 
 fn ramp_of(name: &str) -> PyResult<Ramp> {
-    match name {
-        "linear" => Ok(Ramp::Linear),
-        "smoothstep" => Ok(Ramp::Smoothstep),
-        other => Err(value_error(format!(
-            "unknown ramp \"{other}\"; known: linear, smoothstep"
-        ))),
-    }
+    name.parse().map_err(value_error)
 }
 
 fn param_of(tan: bool) -> AngleParam {
@@ -319,7 +313,7 @@ impl Sheet {
                 for (i, p) in pts.iter().enumerate() {
                     match pin_points(sim, std::slice::from_ref(p), scale, on) {
                         Ok(k) => n += k,
-                        Err(SimError::Surgery { source, .. }) => {
+                        Err(SimError::Vertex { source, .. }) => {
                             return (n, Some(format!("points[{i}]: {source}")));
                         }
                         Err(e) => return (n, Some(format!("points[{i}]: {e}"))),

@@ -21,6 +21,7 @@ use shell_core::energy::{
     Vec9,
 };
 use shell_core::{ElementSink, Material, ModelOptions, ShellModel, Vec3};
+use shell_core::{Eval, Hessian};
 
 /// Scatters gradients into the global vector and adds every Hessian entry into a slot of a
 /// fixed buffer (independent adds, like a scatter into a sparse matrix with a precomputed
@@ -177,7 +178,9 @@ fn main() {
         };
         let t = median_ns(reps, || {
             sink.grad.fill(0.0);
-            model.eval(&x, true, &mut sink).unwrap();
+            model
+                .eval(&x, Eval::Hessian(Hessian::Exact), &mut sink)
+                .unwrap();
             black_box(sink.hacc[7]);
         });
         rows.push(Row {

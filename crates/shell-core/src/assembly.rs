@@ -1,7 +1,7 @@
 //! Sparse assembly: the Hessian's pattern is computed once per topology and pin set, then
 //! filled in place every Newton iteration through a slot table (no triplets rebuilt).
 
-use crate::{CoreError, ElementSink, ShellModel, Vec3};
+use crate::{CoreError, ElementSink, Eval, ShellModel, Vec3};
 
 /// Lower-triangular CSC pattern of the free-dof Hessian, and where each element's entries go.
 #[derive(Clone, Debug)]
@@ -55,7 +55,7 @@ impl Pattern {
         n: usize,
     ) -> Result<Pattern, CoreError> {
         let mut rec = Recorder { elems: Vec::new() };
-        model.eval(x, false, &mut rec)?;
+        model.eval(x, Eval::Gradient, &mut rec)?;
         // Column sets (lower triangle) from vertex adjacency.
         let mut cols: Vec<Vec<usize>> = vec![Vec::new(); n];
         for (j, c) in cols.iter_mut().enumerate() {
@@ -126,6 +126,30 @@ impl Pattern {
             slots,
             elem_verts: rec.elems,
         })
+    }
+
+    /// A pattern with no elements from the sorted lower-triangle rows of each column (each
+    /// holding its diagonal): for tests of the linear solver on hand-made matrices.
+    #[cfg(test)]
+    pub(crate) fn from_lower_columns(cols: &[Vec<usize>]) -> Pattern {
+        let mut col_ptr = vec![0];
+        let mut row_idx = Vec::new();
+        let mut diag = Vec::new();
+        for (j, c) in cols.iter().enumerate() {
+            diag.push(row_idx.len() + c.iter().position(|&r| r == j).expect("diagonal"));
+            row_idx.extend_from_slice(c);
+            col_ptr.push(row_idx.len());
+        }
+        Pattern {
+            n: cols.len(),
+            dof: Vec::new(),
+            col_ptr,
+            row_idx,
+            diag,
+            elem_start: vec![0],
+            slots: Vec::new(),
+            elem_verts: Vec::new(),
+        }
     }
 
     /// Number of stored (lower-triangle) entries.

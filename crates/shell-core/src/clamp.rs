@@ -15,7 +15,7 @@ impl ShellModel {
     /// triangles); weighted like an interior hinge it stores half the energy its free face
     /// should, and a clamped sheet is too soft by about half an element per clamp (a strip of
     /// 30 elements between two clamps: its end moment 2.9 % low; re-weighted, 0.05 %; see
-    /// [`crate::reference::rollup`]).
+    /// `reference::rollup`, behind the `reference` feature).
     ///
     /// Apply it once, after building the model and pinning the clamps: it scales the current
     /// coefficients. Pins that hold faces still but are not clamps (a few vertices held

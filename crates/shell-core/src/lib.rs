@@ -32,6 +32,7 @@ pub mod integrate;
 pub mod linsolve;
 mod material;
 mod model;
+#[cfg(feature = "reference")]
 pub mod reference;
 mod schedule;
 pub mod script;
@@ -42,17 +43,17 @@ mod state;
 pub use energy::{AngleParam, CreaseModel, MembraneModel};
 pub use error::{CoreError, Element};
 pub use material::{Material, PRESET_NAMES};
-pub use model::{EnergyBreakdown, Hessian, ModelOptions, ShellModel};
+pub use model::{EnergyBreakdown, Eval, Hessian, ModelOptions, ShellModel};
 pub use sink::{DenseSink, ElementSink, GradientSink, NullSink, TripletSink};
 
 pub use constraints::Pins;
 pub use diagnostics::StepDiagnostics;
 pub use integrate::{
-    settle, step, Damping, HessianChoice, Integrator, SettleReport, SolverParams, StepError,
-    Workspace,
+    settle, step, Damping, HessianChoice, Integrator, NewtonFailure, SettleReport, SolverParams,
+    StepError, SubstepFailure, Workspace,
 };
 pub use schedule::{AngleRamp, Ramp, Schedule};
-pub use simulation::{CreaseLine, SimError, Simulation};
+pub use simulation::{CreaseLine, SimError, Simulation, SurgeryError};
 pub use state::State;
 
 /// A 3D vector (world positions, forces), in SI units.

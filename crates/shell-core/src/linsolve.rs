@@ -13,8 +13,9 @@
 //! integrators makes it almost always.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::solvers::LltError;
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
@@ -82,16 +83,37 @@ pub struct LinearSolver {
     cg_budget: usize,
 }
 
-/// The linear solve failed even with regularisation.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SolveFailed(pub String);
+/// Why a linear solve failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    /// faer could not analyse the pattern (out of memory, or an index overflow).
+    #[error("symbolic factorisation of the {n}×{n} stiffness matrix failed: {reason}")]
+    Symbolic {
+        /// The matrix size (free dofs).
+        n: usize,
+        /// faer's error.
+        reason: String,
+    },
+    /// The matrix has a non-positive pivot even with the largest diagonal shift.
+    #[error(
+        "the stiffness matrix is not positive definite at free dof {dof} \
+         (even with a diagonal shift of {shift:e} × diag)"
+    )]
+    NotPositiveDefinite {
+        /// The free dof (row of the matrix, in the pattern's numbering) whose pivot failed
+        /// first, without a shift.
+        dof: usize,
+        /// The largest relative shift tried.
+        shift: f64,
+    },
+}
 
 impl LinearSolver {
     /// Computes the symbolic factorisation of `pat`.
     ///
     /// # Errors
-    /// [`SolveFailed`] when faer cannot analyse the pattern (out of memory).
-    pub fn new(pat: &Pattern) -> Result<LinearSolver, SolveFailed> {
+    /// [`SolveError::Symbolic`] when faer cannot analyse the pattern (out of memory).
+    pub fn new(pat: &Pattern) -> Result<LinearSolver, SolveError> {
         let sym =
             SymbolicSparseColMatRef::new_checked(pat.n, pat.n, &pat.col_ptr, None, &pat.row_idx);
         let symbolic = factorize_symbolic_cholesky(
@@ -100,7 +122,10 @@ impl LinearSolver {
             SymmetricOrdering::Amd,
             Default::default(),
         )
-        .map_err(|e| SolveFailed(format!("symbolic factorisation: {e:?}")))?;
+        .map_err(|e| SolveError::Symbolic {
+            n: pat.n,
+            reason: format!("{e:?}"),
+        })?;
         let scratch = symbolic
             .factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default())
             .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
@@ -132,11 +157,12 @@ impl LinearSolver {
         self.have_factor = false;
     }
 
-    fn factor(&mut self, pat: &Pattern, values: &[f64]) -> Result<(), SolveFailed> {
+    fn factor(&mut self, pat: &Pattern, values: &[f64]) -> Result<(), SolveError> {
         let t0 = std::time::Instant::now();
         let mean_diag =
             pat.diag.iter().map(|&d| values[d].abs()).sum::<f64>() / pat.n.max(1) as f64;
         let mut mu = 0.0;
+        let mut first_failure = None;
         for attempt in 0..12 {
             let a: &[f64] = if mu == 0.0 {
                 values
@@ -168,22 +194,48 @@ impl LinearSolver {
                 Default::default(),
             );
             self.stats.factorizations += 1;
-            if res.is_ok() {
-                if attempt > 0 {
-                    self.stats.regularized += 1;
+            match res {
+                Ok(_) => {
+                    if attempt > 0 {
+                        self.stats.regularized += 1;
+                    }
+                    self.have_factor = true;
+                    self.shift = mu;
+                    self.stats.factor_seconds += t0.elapsed().as_secs_f64();
+                    return Ok(());
                 }
-                self.have_factor = true;
-                self.shift = mu;
-                self.stats.factor_seconds += t0.elapsed().as_secs_f64();
-                return Ok(());
+                Err(LltError::NonPositivePivot { index }) => {
+                    first_failure = first_failure.or_else(|| self.failed_dof(index));
+                }
             }
-            mu = if mu == 0.0 { 1e-8 } else { mu * 10.0 };
+            if attempt < 11 {
+                mu = if mu == 0.0 { 1e-8 } else { mu * 10.0 };
+            }
         }
         self.have_factor = false;
         self.stats.factor_seconds += t0.elapsed().as_secs_f64();
-        Err(SolveFailed(
-            "the Hessian is not positive definite even with a diagonal shift of 1e3".into(),
-        ))
+        Err(SolveError::NotPositiveDefinite {
+            dof: first_failure.unwrap_or(0),
+            shift: mu,
+        })
+    }
+
+    /// The original row of the pivot faer reports as non-positive. faer counts the pivot in
+    /// the fill-reducing ordering: the simplicial factorisation reports it one-based, the
+    /// supernodal one zero-based.
+    fn failed_dof(&self, index: usize) -> Option<usize> {
+        let n = self.symbolic.ncols();
+        let permuted = match self.symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(_) => index.checked_sub(1)?,
+            SymbolicCholeskyRaw::Supernodal(_) => index,
+        };
+        if permuted >= n {
+            return None;
+        }
+        Some(match self.symbolic.perm() {
+            Some(p) => p.arrays().0[permuted],
+            None => permuted,
+        })
     }
 
     fn apply_factor(&mut self, rhs: &mut [f64]) {
@@ -203,7 +255,8 @@ impl LinearSolver {
     /// back to (re)factoring when CG does not converge within the budget.
     ///
     /// # Errors
-    /// [`SolveFailed`] when the matrix cannot be factored even with regularisation.
+    /// [`SolveError::NotPositiveDefinite`] when the matrix cannot be factored even with
+    /// regularisation.
     pub fn solve(
         &mut self,
         pat: &Pattern,
@@ -211,7 +264,7 @@ impl LinearSolver {
         b: &[f64],
         x: &mut [f64],
         opts: &LinearOptions,
-    ) -> Result<(), SolveFailed> {
+    ) -> Result<(), SolveError> {
         let t0 = std::time::Instant::now();
         let try_reuse = opts.reuse_factorization
             && self.have_factor
@@ -292,4 +345,79 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The 3D grid Laplacian (7-point stencil, shifted to be positive definite) on `k³` nodes:
+    /// its pattern and values.
+    fn grid_laplacian(k: usize) -> (Pattern, Vec<f64>) {
+        let id = |i: usize, j: usize, l: usize| (i * k + j) * k + l;
+        let mut cols = Vec::new();
+        let mut vals = Vec::new();
+        for i in 0..k {
+            for j in 0..k {
+                for l in 0..k {
+                    let mut c = vec![id(i, j, l)];
+                    let mut v = vec![6.5];
+                    for (di, dj, dl) in [(1, 0, 0), (0, 1, 0), (0, 0, 1)] {
+                        if i + di < k && j + dj < k && l + dl < k {
+                            c.push(id(i + di, j + dj, l + dl));
+                            v.push(-1.0);
+                        }
+                    }
+                    let mut order: Vec<usize> = (0..c.len()).collect();
+                    order.sort_by_key(|&a| c[a]);
+                    cols.push(order.iter().map(|&a| c[a]).collect::<Vec<_>>());
+                    vals.extend(order.iter().map(|&a| v[a]));
+                }
+            }
+        }
+        (Pattern::from_lower_columns(&cols), vals)
+    }
+
+    fn failing_dof(k: usize, bad: usize, supernodal: bool) -> usize {
+        let (pat, mut vals) = grid_laplacian(k);
+        let mut solver = LinearSolver::new(&pat).unwrap();
+        assert_eq!(
+            matches!(solver.symbolic.raw(), SymbolicCholeskyRaw::Supernodal(_)),
+            supernodal,
+            "faer chose the other factorisation for this size"
+        );
+        let b = vec![1.0; pat.n];
+        let mut x = vec![0.0; pat.n];
+        solver
+            .solve(&pat, &vals, &b, &mut x, &LinearOptions::default())
+            .unwrap();
+        vals[pat.diag[bad]] = f64::NAN;
+        match solver.solve(&pat, &vals, &b, &mut x, &LinearOptions::default()) {
+            Err(SolveError::NotPositiveDefinite { dof, .. }) => dof,
+            other => panic!("expected a failed factorisation, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn a_failed_pivot_names_its_dof_in_the_simplicial_factorisation() {
+        for bad in [0, 7, 26] {
+            assert_eq!(failing_dof(3, bad, false), bad);
+        }
+    }
+
+    #[test]
+    fn a_failed_pivot_names_its_dof_in_the_supernodal_factorisation() {
+        for bad in [0, 500, 3374] {
+            assert_eq!(failing_dof(15, bad, true), bad);
+        }
+    }
+
+    #[test]
+    fn solve_errors_are_std_errors_with_the_dof() {
+        let e: Box<dyn std::error::Error> = Box::new(SolveError::NotPositiveDefinite {
+            dof: 12,
+            shift: 1e3,
+        });
+        assert!(e.to_string().contains("free dof 12"), "{e}");
+    }
 }

@@ -9,16 +9,14 @@ use crate::energy::{
         bending_coefficient, dihedral_angle, hinge_energy_mode, hinge_energy_only, unwrap_angle,
         AngleParam, HingeParams, Mat12, Vec12,
     },
-    membrane::{membrane_kernel, FaceRest, Mat9, MembraneModel, MembraneParams, Vec9},
+    membrane::{membrane_kernel, stvk_energy, FaceRest, Mat9, MembraneModel, MembraneParams, Vec9},
 };
-use crate::sink::{ElementSink, GradientSink};
+use crate::sink::{ElementSink, GradientSink, NullSink};
 use crate::{CoreError, Element, Material, Vec3};
 
-/// Which Hessian [`ShellModel::eval_with`] computes.
+/// Which element Hessian an evaluation computes.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Default)]
 pub enum Hessian {
-    /// Energy and gradient only.
-    None,
     /// The exact Hessian.
     #[default]
     Exact,
@@ -27,6 +25,30 @@ pub enum Hessian {
     /// "projected Newton", robust far from equilibrium.
     Projected,
 }
+
+/// What [`ShellModel::eval`] computes per element.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Eval {
+    /// Energies only (the sink receives zero gradients and no Hessian).
+    Energy,
+    /// Energies and gradients.
+    Gradient,
+    /// Energies, gradients and Hessians of this kind.
+    Hessian(Hessian),
+}
+
+impl Eval {
+    /// Whether a Hessian is wanted, and whether it is the projected one.
+    fn hessian(self) -> (bool, bool) {
+        match self {
+            Eval::Energy | Eval::Gradient => (false, false),
+            Eval::Hessian(h) => (true, h == Hessian::Projected),
+        }
+    }
+}
+
+/// Zero gradients handed to the sink in [`Eval::Energy`] mode (12 = a hinge's 4 vertices).
+const ZEROS: [f64; 12] = [0.0; 12];
 
 /// Options of [`ShellModel::new`].
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -376,8 +398,10 @@ impl ShellModel {
     }
 
     /// Evaluates all elements at positions `x` (one per vertex): calls `sink.add` for each
-    /// element with its global vertex indices, energy, gradient (vertex-major) and, when
-    /// `hessian` is true, its dense Hessian (column-major); loads pass `None` (zero Hessian).
+    /// element with its global vertex indices, energy, gradient (vertex-major) and, for
+    /// [`Eval::Hessian`], its dense Hessian (column-major); loads pass `None` (zero Hessian).
+    /// With [`Eval::Energy`] only energies are computed (the fast kernels) and the sink
+    /// receives zero gradients.
     ///
     /// Order: faces, hinges (plain and crease, in [`ShellModel::hinges`] order), gravity per
     /// vertex (when on, for vertices with mass), point forces. An element at a barrier
@@ -393,89 +417,109 @@ impl ShellModel {
     pub fn eval(
         &self,
         x: &[Vec3],
-        hessian: bool,
-        sink: &mut impl ElementSink,
-    ) -> Result<EnergyBreakdown, CoreError> {
-        let mode = if hessian {
-            Hessian::Exact
-        } else {
-            Hessian::None
-        };
-        self.eval_with(x, mode, sink)
-    }
-
-    /// [`ShellModel::eval`] with a choice of Hessian: none, exact, or
-    /// [`Hessian::Projected`] (positive semidefinite per element, for projected Newton).
-    ///
-    /// # Errors
-    /// As [`ShellModel::eval`].
-    pub fn eval_with(
-        &self,
-        x: &[Vec3],
-        mode: Hessian,
+        eval: Eval,
         sink: &mut impl ElementSink,
     ) -> Result<EnergyBreakdown, CoreError> {
         self.check_positions(x)?;
-        let hessian = mode != Hessian::None;
-        let project = mode == Hessian::Projected;
         let mut out = EnergyBreakdown::default();
+        self.eval_faces(x, eval, &mut out, sink)?;
+        self.eval_hinges(x, eval, &mut out, sink)?;
+        self.eval_loads(x, &mut out, sink)?;
+        Ok(out)
+    }
+
+    fn eval_faces(
+        &self,
+        x: &[Vec3],
+        eval: Eval,
+        out: &mut EnergyBreakdown,
+        sink: &mut impl ElementSink,
+    ) -> Result<(), CoreError> {
+        let (hessian, project) = eval.hessian();
+        let nh = self.membrane_model == MembraneModel::NeoHookean;
         let mut g9 = Vec9::zeros();
         let mut h9 = Mat9::zeros();
-        let nh = self.membrane_model == MembraneModel::NeoHookean;
         for (i, (v, rest)) in self.face_verts.iter().zip(&self.face_rest).enumerate() {
             let xs = [x[v[0]], x[v[1]], x[v[2]]];
-            let e = membrane_kernel(
-                self.membrane_model,
-                rest,
-                &self.membrane_params,
-                &xs,
-                &mut g9,
-                hessian.then_some(&mut h9),
-                project,
-            );
+            let p = &self.membrane_params;
+            let e = match (eval, self.membrane_model) {
+                (Eval::Energy, MembraneModel::StVenantKirchhoff) => stvk_energy(rest, p, &xs),
+                (Eval::Energy, m) => membrane_kernel(m, rest, p, &xs, &mut g9, None, false),
+                (_, m) => membrane_kernel(
+                    m,
+                    rest,
+                    p,
+                    &xs,
+                    &mut g9,
+                    hessian.then_some(&mut h9),
+                    project,
+                ),
+            };
             let element = || Element::Face {
                 index: i,
                 verts: *v,
             };
             let at_barrier = Self::check_energy(e, nh, element())?;
+            out.stretch += e;
+            if eval == Eval::Energy {
+                sink.add(v, e, &ZEROS[..9], None);
+                continue;
+            }
             if !at_barrier {
                 check_derivs(g9.as_slice(), hessian.then(|| h9.as_slice()), element)?;
             }
-            out.stretch += e;
             sink.add(v, e, g9.as_slice(), hessian.then(|| h9.as_slice()));
         }
+        Ok(())
+    }
+
+    fn eval_hinges(
+        &self,
+        x: &[Vec3],
+        eval: Eval,
+        out: &mut EnergyBreakdown,
+        sink: &mut impl ElementSink,
+    ) -> Result<(), CoreError> {
+        let (hessian, project) = eval.hessian();
         let mut g12 = Vec12::zeros();
         let mut h12 = Mat12::zeros();
         for (i, (v, p)) in self.hinge_verts.iter().zip(&self.hinge_params).enumerate() {
             let xs = [x[v[0]], x[v[1]], x[v[2]], x[v[3]]];
-            let e = hinge_energy_mode(p, &xs, &mut g12, hessian.then_some(&mut h12), project)
-                .map_err(|d| CoreError::Degenerate {
-                    element: self.hinge_element(i),
-                    why: d.as_str(),
-                })?;
+            let e = if eval == Eval::Energy {
+                hinge_energy_only(p, &xs)
+            } else {
+                hinge_energy_mode(p, &xs, &mut g12, hessian.then_some(&mut h12), project)
+            }
+            .map_err(|d| CoreError::Degenerate {
+                element: self.hinge_element(i),
+                why: d.as_str(),
+            })?;
             let barrier = p.param() == AngleParam::Tan;
             let at_barrier = Self::check_energy(e, barrier, self.hinge_element(i))?;
-            if !at_barrier {
-                check_derivs(g12.as_slice(), hessian.then(|| h12.as_slice()), || {
-                    self.hinge_element(i)
-                })?;
-            }
             if self.is_crease[i] {
                 out.crease += e;
             } else {
                 out.bend += e;
             }
+            if eval == Eval::Energy {
+                sink.add(v, e, &ZEROS[..12], None);
+                continue;
+            }
+            if !at_barrier {
+                check_derivs(g12.as_slice(), hessian.then(|| h12.as_slice()), || {
+                    self.hinge_element(i)
+                })?;
+            }
             sink.add(v, e, g12.as_slice(), hessian.then(|| h12.as_slice()));
         }
-        self.eval_loads(x, &mut out, Some(sink))?;
-        Ok(out)
+        Ok(())
     }
 
-    fn eval_loads<S: ElementSink>(
+    fn eval_loads(
         &self,
         x: &[Vec3],
         out: &mut EnergyBreakdown,
-        mut sink: Option<&mut S>,
+        sink: &mut impl ElementSink,
     ) -> Result<(), CoreError> {
         if let Some(g) = &self.gravity {
             for (v, &m) in self.masses.iter().enumerate() {
@@ -485,79 +529,28 @@ impl ShellModel {
                 let (e, gr) = gravity_energy(m, g, &x[v]);
                 Self::check_energy(e, false, Element::Gravity { vertex: v })?;
                 out.gravity += e;
-                if let Some(s) = sink.as_deref_mut() {
-                    s.add(&[v], e, gr.as_slice(), None);
-                }
+                sink.add(&[v], e, gr.as_slice(), None);
             }
         }
         for (i, (v, f)) in self.point_forces.iter().enumerate() {
             let (e, gr) = point_force_energy(f, &x[*v]);
-            Self::check_energy(
-                e,
-                false,
-                Element::PointForce {
-                    index: i,
-                    vertex: *v,
-                },
-            )?;
+            let element = Element::PointForce {
+                index: i,
+                vertex: *v,
+            };
+            Self::check_energy(e, false, element)?;
             out.external += e;
-            if let Some(s) = sink.as_deref_mut() {
-                s.add(&[*v], e, gr.as_slice(), None);
-            }
+            sink.add(&[*v], e, gr.as_slice(), None);
         }
         Ok(())
     }
 
-    /// The energy at `x`, without derivatives.
+    /// The energy at `x`, without derivatives: [`ShellModel::eval`] with [`Eval::Energy`].
     ///
     /// # Errors
     /// As [`ShellModel::eval`] (the same states are errors).
     pub fn energy(&self, x: &[Vec3]) -> Result<EnergyBreakdown, CoreError> {
-        self.check_positions(x)?;
-        let mut out = EnergyBreakdown::default();
-        let nh = self.membrane_model == MembraneModel::NeoHookean;
-        let mut g9 = Vec9::zeros();
-        for (i, (v, rest)) in self.face_verts.iter().zip(&self.face_rest).enumerate() {
-            let xs = [x[v[0]], x[v[1]], x[v[2]]];
-            let e = match self.membrane_model {
-                MembraneModel::StVenantKirchhoff => {
-                    crate::energy::membrane::stvk_energy(rest, &self.membrane_params, &xs)
-                }
-                MembraneModel::NeoHookean => membrane_kernel(
-                    self.membrane_model,
-                    rest,
-                    &self.membrane_params,
-                    &xs,
-                    &mut g9,
-                    None,
-                    false,
-                ),
-            };
-            Self::check_energy(
-                e,
-                nh,
-                Element::Face {
-                    index: i,
-                    verts: *v,
-                },
-            )?;
-            out.stretch += e;
-        }
-        for (i, (v, p)) in self.hinge_verts.iter().zip(&self.hinge_params).enumerate() {
-            let xs = [x[v[0]], x[v[1]], x[v[2]], x[v[3]]];
-            let e = hinge_energy_only(p, &xs).map_err(|d| CoreError::Degenerate {
-                element: self.hinge_element(i),
-                why: d.as_str(),
-            })?;
-            Self::check_energy(e, p.param() == AngleParam::Tan, self.hinge_element(i))?;
-            if self.is_crease[i] {
-                out.crease += e;
-            } else {
-                out.bend += e;
-            }
-        }
-        self.eval_loads::<GradientSink>(x, &mut out, None)?;
-        Ok(out)
+        self.eval(x, Eval::Energy, &mut NullSink)
     }
 
     /// The energy and its gradient as a flat vector of length 3N (`[x0, y0, z0, x1, …]`).
@@ -566,7 +559,7 @@ impl ShellModel {
     /// As [`ShellModel::eval`].
     pub fn gradient(&self, x: &[Vec3]) -> Result<(EnergyBreakdown, Vec<f64>), CoreError> {
         let mut sink = GradientSink::new(self.n_vertices());
-        let e = self.eval(x, false, &mut sink)?;
+        let e = self.eval(x, Eval::Gradient, &mut sink)?;
         Ok((e, sink.grad))
     }
 

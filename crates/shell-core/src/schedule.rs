@@ -4,8 +4,10 @@
 
 use crate::{CoreError, ShellModel};
 
-/// The shape of a ramp in time.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Default)]
+/// The shape of a ramp in time. Scripts, the CLI and Python name it `"linear"` or
+/// `"smoothstep"` ([`std::str::FromStr`], serde).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Ramp {
     /// Linear in time (the paper's).
     #[default]
@@ -15,6 +17,17 @@ pub enum Ramp {
 }
 
 impl Ramp {
+    /// Every ramp, in the order their names are listed in messages.
+    pub const ALL: [Ramp; 2] = [Ramp::Linear, Ramp::Smoothstep];
+
+    /// The name scripts use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Ramp::Linear => "linear",
+            Ramp::Smoothstep => "smoothstep",
+        }
+    }
+
     /// The fraction done at normalised time `s` in [0, 1].
     pub fn at(self, s: f64) -> f64 {
         let s = s.clamp(0.0, 1.0);
@@ -22,6 +35,27 @@ impl Ramp {
             Ramp::Linear => s,
             Ramp::Smoothstep => s * s * (3.0 - 2.0 * s),
         }
+    }
+}
+
+impl std::fmt::Display for Ramp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Ramp {
+    type Err = String;
+
+    /// Reads a name [`Ramp::name`] gives; the error lists the known names.
+    fn from_str(name: &str) -> Result<Ramp, String> {
+        Ramp::ALL
+            .into_iter()
+            .find(|r| r.name() == name)
+            .ok_or_else(|| {
+                let known: Vec<&str> = Ramp::ALL.iter().map(|r| r.name()).collect();
+                format!("unknown ramp \"{name}\"; known: {}", known.join(", "))
+            })
     }
 }
 

@@ -30,6 +30,19 @@ pub struct CreaseLine {
     pub angle_deg: f64,
 }
 
+/// Why a change of the sheet's mesh failed.
+#[derive(Debug, thiserror::Error)]
+pub enum SurgeryError {
+    /// The mesh operation refused (a point off the sheet, a zero-length or outline crease…);
+    /// the sheet is unchanged.
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+    /// The model could not be rebuilt on the new mesh or could not take the carried hinge
+    /// data (e.g. a zero-area triangle, a rest angle its parametrisation does not allow).
+    #[error("the model could not follow the new mesh: {0}")]
+    Model(#[from] CoreError),
+}
+
 /// What went wrong in the engine.
 #[derive(Debug, thiserror::Error)]
 pub enum SimError {
@@ -39,7 +52,15 @@ pub enum SimError {
         /// Which crease of the fold (0-based).
         index: usize,
         /// Why.
-        source: MeshError,
+        source: SurgeryError,
+    },
+    /// A material point could not be made a vertex (off the sheet, not finite).
+    #[error("vertex at ({u}, {v}) m: {source}", u = .at[0], v = .at[1])]
+    Vertex {
+        /// The point, in material coordinates (m).
+        at: [f64; 2],
+        /// Why.
+        source: SurgeryError,
     },
     /// A bad argument (angle out of range, negative duration, …).
     #[error("{0}")]
@@ -321,7 +342,7 @@ impl Simulation {
     }
 
     /// Cuts one crease and carries everything across; returns the chain of edges.
-    fn cut(&mut self, c: &CreaseLine, id: FoldId) -> Result<Vec<EdgeId>, MeshError> {
+    fn cut(&mut self, c: &CreaseLine, id: FoldId) -> Result<Vec<EdgeId>, SurgeryError> {
         let opts = InsertOptions {
             delaunay: false,
             ..self.insert
@@ -380,7 +401,7 @@ impl Simulation {
     /// returns it, carrying the state across.
     ///
     /// # Errors
-    /// [`SimError::Surgery`] when `p` is off the sheet or not finite.
+    /// [`SimError::Vertex`] when `p` is off the sheet or not finite.
     pub fn add_vertex(&mut self, p: [f64; 2]) -> Result<fold_mesh::VertexId, SimError> {
         let snap = self.insert.snap_rel;
         self.surgery(|m| {
@@ -391,7 +412,7 @@ impl Simulation {
             };
             Ok((v, tr, vec![v]))
         })
-        .map_err(|source| SimError::Surgery { index: 0, source })
+        .map_err(|source| SimError::Vertex { at: p, source })
     }
 
     /// Runs a mesh operation (without flips), then carries state, pins, hinge data and ramps
@@ -400,7 +421,7 @@ impl Simulation {
     fn surgery<T>(
         &mut self,
         op: impl FnOnce(&mut Mesh) -> Result<(T, Transfer, Vec<fold_mesh::VertexId>), MeshError>,
-    ) -> Result<T, MeshError> {
+    ) -> Result<T, SurgeryError> {
         // Hinge data by edge before surgery.
         let angles = self.model.angles(&self.state.x);
         let mut by_edge: HashMap<EdgeId, HingeData> = HashMap::new();
@@ -435,9 +456,7 @@ impl Simulation {
             transfer.flipped_edges.extend(flipped);
         }
         // Rebuild the rest data for the new mesh and carry hinge data over.
-        let model = ShellModel::new(&self.mesh, &self.material, &self.options)
-            .map_err(|e| MeshError::Invalid(e.to_string()))?;
-        self.model = model;
+        self.model = ShellModel::new(&self.mesh, &self.material, &self.options)?;
         let split: HashMap<EdgeId, EdgeId> = transfer
             .split_edges
             .iter()
@@ -475,9 +494,7 @@ impl Simulation {
                     };
                     let mut rest = d.rest;
                     if d.crease == self.model.is_crease(i) {
-                        self.model
-                            .set_hinge_stiffness(i, d.stiffness * share)
-                            .map_err(|e| MeshError::Invalid(e.to_string()))?;
+                        self.model.set_hinge_stiffness(i, d.stiffness * share)?;
                     } else {
                         // An edge that just became a crease takes the crease model's
                         // stiffness k; its rest angle moves so that its energy stays
@@ -488,22 +505,14 @@ impl Simulation {
                             rest = d.branch - dev * (d.stiffness * share / k).sqrt();
                         }
                     }
-                    self.model
-                        .set_angle_branch(i, d.branch)
-                        .map_err(|e| MeshError::Invalid(e.to_string()))?;
-                    let _ = self.model.set_angle_param(i, d.param);
-                    self.model
-                        .set_rest_angle(i, rest)
-                        .map_err(|e| MeshError::Invalid(e.to_string()))?;
+                    self.model.set_angle_branch(i, d.branch)?;
+                    self.model.set_angle_param(i, d.param)?;
+                    self.model.set_rest_angle(i, rest)?;
                 }
                 None => {
                     // New or flipped hinge: at rest in the current shape.
-                    self.model
-                        .set_angle_branch(i, angle)
-                        .map_err(|e| MeshError::Invalid(e.to_string()))?;
-                    self.model
-                        .set_rest_angle(i, angle)
-                        .map_err(|e| MeshError::Invalid(e.to_string()))?;
+                    self.model.set_angle_branch(i, angle)?;
+                    self.model.set_rest_angle(i, angle)?;
                 }
             }
         }
@@ -517,8 +526,7 @@ impl Simulation {
             }
         }
         self.ramps.extend(extra);
-        self.rebuild_schedule()
-            .map_err(|e| MeshError::Invalid(e.to_string()))?;
+        self.rebuild_schedule()?;
         self.workspace.invalidate();
         self.topology += 1;
         Ok(out)
@@ -557,7 +565,7 @@ impl Simulation {
     }
 
     /// Regenerates the hinge-indexed schedule from the edge ramps.
-    fn rebuild_schedule(&mut self) -> Result<(), SimError> {
+    fn rebuild_schedule(&mut self) -> Result<(), CoreError> {
         let index: HashMap<EdgeId, usize> = self
             .model
             .hinges()

@@ -6,7 +6,8 @@
 /// `grad` has `3 · verts.len()` entries, vertex-major (`[x0, y0, z0, x1, …]` in the element's
 /// vertex order); `hess`, when the evaluation asked for Hessians and the element has a nonzero
 /// one, is the dense `3n × 3n` symmetric Hessian in column-major order. Loads (gravity, point
-/// forces) are linear and pass `None`.
+/// forces) are linear and pass `None`. Under [`crate::Eval::Energy`] faces and hinges pass
+/// zero gradients (only their energies are computed).
 ///
 /// An element at a documented barrier (tan-form hinge at ±180°, collapsed neo-Hookean face)
 /// passes `energy = +∞` with a zero gradient and Hessian.

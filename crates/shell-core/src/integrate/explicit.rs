@@ -2,7 +2,7 @@
 //! critical step they diverge, and the driver reports it.
 
 use crate::constraints::Pins;
-use crate::{CoreError, GradientSink, ShellModel, State, Vec3};
+use crate::{CoreError, Eval, GradientSink, ShellModel, State, Vec3};
 
 /// One explicit sub-step of length `h`; `symplectic` updates velocity first.
 #[allow(clippy::needless_range_loop)] // four per-vertex arrays advance together
@@ -16,7 +16,7 @@ pub(crate) fn explicit_substep(
     symplectic: bool,
 ) -> Result<(), CoreError> {
     let mut g = GradientSink::new(state.len());
-    model.eval(&state.x, false, &mut g)?;
+    model.eval(&state.x, Eval::Gradient, &mut g)?;
     for v in 0..state.len() {
         if let Some(target) = pins.target(v) {
             state.v[v] = Vec3::zeros();

@@ -7,9 +7,9 @@ mod newton;
 mod params;
 mod step;
 
-pub use newton::{NewtonReport, NoLimit, Objective, StepLimiter};
+pub use newton::{NewtonFailure, NewtonReport, NoLimit, Objective, StepLimiter};
 pub use params::{Damping, HessianChoice, Integrator, SolverParams};
 pub use step::{
-    is_settled, settle, step, step_with, SettleReport, StepError, Workspace, SETTLE_RESIDUAL,
-    SETTLE_SPEED,
+    is_settled, settle, step, step_with, SettleReport, StepError, SubstepFailure, Workspace,
+    SETTLE_RESIDUAL, SETTLE_SPEED,
 };

@@ -4,28 +4,28 @@
 //!
 //! over the free vertices (W the model's energy, x̂ the inertial prediction, x̄ the damping
 //! anchor, K₀ the Hessian at the step's start), by Newton steps with Armijo backtracking. A
-//! [`StepLimiter`] (the later contact issue's continuous collision check) can cap each step.
+//! [`StepLimiter`] can cap each step (continuous collision detection plugs in there).
 
 use super::params::HessianChoice;
 use crate::assembly::{sym_matvec, Assembler, Pattern};
-use crate::linsolve::{LinearOptions, LinearSolver};
-use crate::{EnergyBreakdown, Hessian, NullSink, ShellModel, Vec3};
+use crate::linsolve::{LinearOptions, LinearSolver, SolveError};
+use crate::{CoreError, EnergyBreakdown, Eval, Hessian, NullSink, ShellModel, Vec3};
 
 /// The quadratic terms that turn the model's energy into an integrator's potential.
 #[derive(Clone, Debug)]
-pub struct Objective<'a> {
+pub struct Objective {
     /// Inertia weight c_m (1/s²): 1/h² for backward Euler, 1/(βh²) for Newmark, 0 static.
     pub inertia: f64,
     /// Inertial prediction x̂.
-    pub x_hat: &'a [Vec3],
+    pub x_hat: Vec<Vec3>,
     /// Mass-damping weight c_d.
     pub mass_damping: f64,
     /// Stiffness-damping weight c_k.
     pub stiffness_damping: f64,
     /// Damping anchor x̄.
-    pub x_bar: &'a [Vec3],
+    pub x_bar: Vec<Vec3>,
     /// K₀ values in the pattern (needed when `stiffness_damping > 0`).
-    pub k0: Option<&'a [f64]>,
+    pub k0: Option<Vec<f64>>,
 }
 
 /// Caps the Newton step: `max_step(x, dx)` returns the largest fraction of `dx` that is safe
@@ -121,13 +121,13 @@ fn quadratic(
                 }
             }
         }
-        if let (Some(k0), true) = (obj.k0, obj.stiffness_damping > 0.0) {
+        if let (Some(k0), true) = (&obj.k0, obj.stiffness_damping > 0.0) {
             for (val, k) in vals.iter_mut().zip(k0) {
                 *val += obj.stiffness_damping * k;
             }
         }
     }
-    if let (Some(k0), true) = (obj.k0, obj.stiffness_damping > 0.0) {
+    if let (Some(k0), true) = (&obj.k0, obj.stiffness_damping > 0.0) {
         // ½ c_k bᵀ K₀ b with b = x − x̄ over free dofs.
         for (v, &d) in pat.dof.iter().enumerate() {
             if d != usize::MAX {
@@ -152,129 +152,268 @@ fn quadratic(
 }
 
 /// Why a minimisation failed.
-#[derive(Clone, Debug, PartialEq)]
-pub(crate) enum NewtonFailure {
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum NewtonFailure {
     /// Did not converge within the iteration budget.
-    NoConvergence { iterations: usize, last_step: f64 },
+    #[error("Newton did not converge in {iterations} iterations (last step {last_step:.3e} m)")]
+    NoConvergence {
+        /// The budget.
+        iterations: usize,
+        /// The largest vertex move of the last iteration (m).
+        last_step: f64,
+    },
     /// The line search found no decrease.
-    LineSearch { iteration: usize },
+    #[error("line search found no decrease at Newton iteration {iteration}")]
+    LineSearch {
+        /// The iteration (1-based).
+        iteration: usize,
+    },
     /// The model could not be evaluated (NaN, degenerate element) at an accepted point.
-    Model(String),
+    #[error(transparent)]
+    Model(#[from] CoreError),
+    /// The potential is NaN or infinite where the model evaluated.
+    #[error("the potential is {value} at the start of Newton iteration {iteration}")]
+    NonFinitePotential {
+        /// The iteration (1-based).
+        iteration: usize,
+        /// Its value.
+        value: f64,
+    },
     /// The linear solve failed.
-    Linear(String),
+    #[error("{source}{}", vertex_context(.vertex, .material))]
+    Linear {
+        /// The solver's error.
+        source: SolveError,
+        /// The vertex of the failing dof, when the solver named one.
+        vertex: Option<usize>,
+        /// That vertex's material (flat-sheet) coordinates (m).
+        material: Option<[f64; 2]>,
+    },
 }
 
-impl std::fmt::Display for NewtonFailure {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            NewtonFailure::NoConvergence {
-                iterations,
-                last_step,
-            } => {
-                write!(f, "Newton did not converge in {iterations} iterations (last step {last_step:.3e} m)")
-            }
-            NewtonFailure::LineSearch { iteration } => write!(
-                f,
-                "line search found no decrease at Newton iteration {iteration}"
-            ),
-            NewtonFailure::Model(m) => write!(f, "{m}"),
-            NewtonFailure::Linear(m) => write!(f, "{m}"),
+fn vertex_context(vertex: &Option<usize>, material: &Option<[f64; 2]>) -> String {
+    match (vertex, material) {
+        (Some(v), Some([u, w])) => format!(", at vertex {v} (u, v) = ({u:.5}, {w:.5}) m"),
+        (Some(v), None) => format!(", at vertex {v}"),
+        _ => String::new(),
+    }
+}
+
+impl NewtonFailure {
+    /// A solver error with the vertex of its dof (found through the pattern's dof map) and
+    /// that vertex's material coordinates.
+    fn linear(source: SolveError, pat: &Pattern, model: &ShellModel) -> NewtonFailure {
+        let vertex = match source {
+            SolveError::NotPositiveDefinite { dof, .. } => pat
+                .dof
+                .iter()
+                .position(|&d| d != usize::MAX && d <= dof && dof < d + 3),
+            SolveError::Symbolic { .. } => None,
+        };
+        let material = vertex.map(|v| {
+            let p = model.rest_positions()[v];
+            [p.x, p.y]
+        });
+        NewtonFailure::Linear {
+            source,
+            vertex,
+            material,
         }
     }
 }
 
+/// The minimisation problem of one sub-step: the model's energy plus the integrator's
+/// quadratic terms, over the free dofs of `pattern`.
+pub(crate) struct Problem<'a> {
+    pub model: &'a ShellModel,
+    pub objective: &'a Objective,
+    pub masses: &'a [f64],
+    pub pattern: &'a Pattern,
+}
+
+/// The Newton loop's settings.
+#[derive(Copy, Clone, Debug)]
+pub(crate) struct NewtonSettings {
+    pub linear: LinearOptions,
+    pub max_iterations: usize,
+    /// Convergence: no free vertex moves by more than this in a full step (m).
+    pub tolerance: f64,
+    pub hessian: HessianChoice,
+}
+
+/// The linear solver and buffers the loop works in.
+pub(crate) struct LinearSystem<'a> {
+    pub solver: &'a mut LinearSolver,
+    pub buffers: &'a mut Buffers,
+}
+
 /// Minimises Φ over the free vertices of `x` (pinned ones are held as they are).
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn minimize(
-    model: &ShellModel,
-    obj: &Objective,
-    masses: &[f64],
+    p: &Problem,
+    set: &NewtonSettings,
     x: &mut [Vec3],
-    pat: &Pattern,
-    solver: &mut LinearSolver,
-    buf: &mut Buffers,
-    lin: &LinearOptions,
-    max_iter: usize,
-    tol_x: f64,
-    hessian: HessianChoice,
+    sys: &mut LinearSystem,
     limiter: &mut dyn StepLimiter,
 ) -> Result<NewtonReport, NewtonFailure> {
     let mut rep = NewtonReport::default();
-    let mut projected = hessian == HessianChoice::Projected;
-    let mut tmp2 = vec![
-        0.0;
-        if obj.stiffness_damping > 0.0 {
-            pat.n
-        } else {
-            0
-        }
-    ];
-    for it in 0..max_iter {
+    let mut projected = set.hessian == HessianChoice::Fixed(Hessian::Projected);
+    let damping_rows = if p.objective.stiffness_damping > 0.0 {
+        p.pattern.n
+    } else {
+        0
+    };
+    let mut tmp2 = vec![0.0; damping_rows];
+    let tol = set.tolerance;
+    for it in 0..set.max_iterations {
         rep.iterations = it + 1;
-        let t0 = std::time::Instant::now();
-        let energy = {
-            let mut asm = Assembler::new(pat, &mut buf.values, &mut buf.grad);
-            let mode = if projected {
-                Hessian::Projected
-            } else {
-                Hessian::Exact
-            };
-            model
-                .eval_with(x, mode, &mut asm)
-                .map_err(|e| NewtonFailure::Model(e.to_string()))?
+        let hessian = if projected {
+            Hessian::Projected
+        } else {
+            Hessian::Exact
         };
-        rep.assembly_seconds += t0.elapsed().as_secs_f64();
-        rep.energy = energy;
-        let phi = energy.total()
-            + quadratic(
-                obj,
-                pat,
-                masses,
-                x,
-                Some(&mut buf.grad),
-                Some(&mut buf.values),
-                &mut buf.tmp,
-                &mut tmp2,
-            );
+        let phi = assemble(p, x, hessian, sys.buffers, &mut tmp2, &mut rep)?;
         if !phi.is_finite() {
-            return Err(NewtonFailure::Model(format!(
-                "potential is {phi} at the start of Newton iteration {}",
-                it + 1
-            )));
+            return Err(NewtonFailure::NonFinitePotential {
+                iteration: it + 1,
+                value: phi,
+            });
         }
-        rep.residual = residual(pat, masses, &buf.grad);
-        for (r, g) in buf.rhs.iter_mut().zip(&buf.grad) {
-            *r = -g;
-        }
-        let shifted_before = solver.stats.regularized;
-        solver
-            .solve(pat, &buf.values, &buf.rhs, &mut buf.dx, lin)
-            .map_err(|e| NewtonFailure::Linear(e.0))?;
-        if hessian == HessianChoice::Adaptive && solver.stats.regularized > shifted_before {
+        rep.residual = residual(p.pattern, p.masses, &sys.buffers.grad);
+        let direction = newton_direction(p, &set.linear, sys)?;
+        if set.hessian == HessianChoice::Adaptive && direction.shifted {
             projected = true;
         }
-        let mut slope: f64 = buf.grad.iter().zip(&buf.dx).map(|(g, d)| g * d).sum();
-        if slope >= 0.0 || slope.is_nan() {
-            // An old factor on an indefinite matrix can give an uphill direction: refactor.
-            solver.invalidate();
-            let no_reuse = LinearOptions {
-                reuse_factorization: false,
-                ..*lin
-            };
-            solver
-                .solve(pat, &buf.values, &buf.rhs, &mut buf.dx, &no_reuse)
-                .map_err(|e| NewtonFailure::Linear(e.0))?;
-            slope = buf.grad.iter().zip(&buf.dx).map(|(g, d)| g * d).sum();
-        }
+        let buf = &mut *sys.buffers;
         let step_max = max_abs(&buf.dx);
-        if step_max <= tol_x {
-            apply(pat, x, &buf.dx, 1.0);
+        if step_max <= tol {
+            apply(p.pattern, x, &buf.dx, 1.0);
             return Ok(rep);
         }
+        let slope = direction.slope;
         if slope >= 0.0 || slope.is_nan() {
             return Err(NewtonFailure::LineSearch { iteration: it + 1 });
         }
-        for (v, &d) in pat.dof.iter().enumerate() {
+        let search = LineSearch {
+            phi,
+            slope,
+            step_max,
+            tol,
+        };
+        let Some(alpha) = search.run(p, x, buf, &mut tmp2, limiter, &mut rep) else {
+            if step_max <= 100.0 * tol {
+                // Converged to rounding: the direction is below what Φ can resolve.
+                return Ok(rep);
+            }
+            return Err(NewtonFailure::LineSearch { iteration: it + 1 });
+        };
+        if set.hessian == HessianChoice::Adaptive && alpha < 1.0 {
+            projected = true;
+        }
+        x.copy_from_slice(&buf.trial);
+        // Only a small full Newton step means convergence; a short step after backtracking
+        // only means the model is strongly nonlinear here.
+        if alpha == 1.0 && step_max <= 10.0 * tol {
+            return Ok(rep);
+        }
+    }
+    Err(NewtonFailure::NoConvergence {
+        iterations: set.max_iterations,
+        last_step: max_abs(&sys.buffers.dx),
+    })
+}
+
+/// Assembles Φ's gradient and Hessian at `x` into the buffers; returns Φ.
+fn assemble(
+    p: &Problem,
+    x: &[Vec3],
+    hessian: Hessian,
+    buf: &mut Buffers,
+    tmp2: &mut [f64],
+    rep: &mut NewtonReport,
+) -> Result<f64, NewtonFailure> {
+    let t0 = std::time::Instant::now();
+    let energy = {
+        let mut asm = Assembler::new(p.pattern, &mut buf.values, &mut buf.grad);
+        p.model.eval(x, Eval::Hessian(hessian), &mut asm)?
+    };
+    rep.assembly_seconds += t0.elapsed().as_secs_f64();
+    rep.energy = energy;
+    Ok(energy.total()
+        + quadratic(
+            p.objective,
+            p.pattern,
+            p.masses,
+            x,
+            Some(&mut buf.grad),
+            Some(&mut buf.values),
+            &mut buf.tmp,
+            tmp2,
+        ))
+}
+
+/// The Newton direction of one iteration.
+struct Direction {
+    /// Φ's directional derivative along it (negative for a descent direction).
+    slope: f64,
+    /// The factorisation needed a diagonal shift (the Hessian was indefinite).
+    shifted: bool,
+}
+
+/// Solves `H dx = −g` into `buffers.dx`. An old factor on an indefinite matrix can give an
+/// uphill direction: then the matrix is refactored and solved again.
+fn newton_direction(
+    p: &Problem,
+    lin: &LinearOptions,
+    sys: &mut LinearSystem,
+) -> Result<Direction, NewtonFailure> {
+    let buf = &mut *sys.buffers;
+    for (r, g) in buf.rhs.iter_mut().zip(&buf.grad) {
+        *r = -g;
+    }
+    let fail = |e| NewtonFailure::linear(e, p.pattern, p.model);
+    let shifted_before = sys.solver.stats.regularized;
+    sys.solver
+        .solve(p.pattern, &buf.values, &buf.rhs, &mut buf.dx, lin)
+        .map_err(fail)?;
+    let shifted = sys.solver.stats.regularized > shifted_before;
+    let mut slope: f64 = buf.grad.iter().zip(&buf.dx).map(|(g, d)| g * d).sum();
+    if slope >= 0.0 || slope.is_nan() {
+        sys.solver.invalidate();
+        let no_reuse = LinearOptions {
+            reuse_factorization: false,
+            ..*lin
+        };
+        sys.solver
+            .solve(p.pattern, &buf.values, &buf.rhs, &mut buf.dx, &no_reuse)
+            .map_err(fail)?;
+        slope = buf.grad.iter().zip(&buf.dx).map(|(g, d)| g * d).sum();
+    }
+    Ok(Direction { slope, shifted })
+}
+
+/// Armijo backtracking along `buffers.dx` from Φ(x) = `phi`.
+struct LineSearch {
+    phi: f64,
+    slope: f64,
+    /// The largest vertex move of the full step (m).
+    step_max: f64,
+    /// Newton's tolerance (m).
+    tol: f64,
+}
+
+impl LineSearch {
+    /// The accepted step fraction, with the trial point left in `buf.trial`; `None` when 40
+    /// halvings found no decrease.
+    fn run(
+        &self,
+        p: &Problem,
+        x: &[Vec3],
+        buf: &mut Buffers,
+        tmp2: &mut [f64],
+        limiter: &mut dyn StepLimiter,
+        rep: &mut NewtonReport,
+    ) -> Option<f64> {
+        for (v, &d) in p.pattern.dof.iter().enumerate() {
             buf.step3[v] = if d == usize::MAX {
                 Vec3::zeros()
             } else {
@@ -282,63 +421,46 @@ pub(crate) fn minimize(
             };
         }
         let mut alpha = limiter.max_step(x, &buf.step3).clamp(0.0, 1.0);
-        let mut accepted = false;
         for _ in 0..40 {
             buf.trial.copy_from_slice(x);
-            apply(pat, &mut buf.trial, &buf.dx, alpha);
+            apply(p.pattern, &mut buf.trial, &buf.dx, alpha);
             let t1 = std::time::Instant::now();
-            let e_trial = model
-                .eval(&buf.trial, false, &mut NullSink)
+            // The same kernels as Φ(x) (not the energy-only ones), so that both sides of the
+            // comparison round alike.
+            let e_trial = p
+                .model
+                .eval(&buf.trial, Eval::Gradient, &mut NullSink)
                 .map(|e| e.total())
                 .unwrap_or(f64::INFINITY);
             rep.assembly_seconds += t1.elapsed().as_secs_f64();
             let phi_trial = e_trial
                 + quadratic(
-                    obj,
-                    pat,
-                    masses,
+                    p.objective,
+                    p.pattern,
+                    p.masses,
                     &buf.trial,
                     None,
                     None,
                     &mut buf.tmp,
-                    &mut tmp2,
+                    tmp2,
                 );
-            if phi_trial.is_finite() && phi_trial <= phi + 1e-4 * alpha * slope {
-                accepted = true;
-                break;
-            }
-            // Rounding: near the minimum Φ cannot resolve the decrease; a short step is fine.
-            if phi_trial.is_finite()
-                && alpha * step_max <= 10.0 * tol_x
-                && phi_trial <= phi + 1e-12 * phi.abs().max(f64::MIN_POSITIVE)
-            {
-                accepted = true;
-                break;
+            if self.accepts(alpha, phi_trial) {
+                return Some(alpha);
             }
             alpha *= 0.5;
             rep.backtracks += 1;
         }
-        if !accepted {
-            if step_max <= 100.0 * tol_x {
-                // Converged to rounding: the direction is below what Φ can resolve.
-                return Ok(rep);
-            }
-            return Err(NewtonFailure::LineSearch { iteration: it + 1 });
-        }
-        if hessian == HessianChoice::Adaptive && alpha < 1.0 {
-            projected = true;
-        }
-        x.copy_from_slice(&buf.trial);
-        // Only a small full Newton step means convergence; a short step after backtracking
-        // only means the model is strongly nonlinear here.
-        if alpha == 1.0 && step_max <= 10.0 * tol_x {
-            return Ok(rep);
-        }
+        None
     }
-    Err(NewtonFailure::NoConvergence {
-        iterations: max_iter,
-        last_step: max_abs(&buf.dx),
-    })
+
+    /// Armijo's sufficient decrease, or, for a step already below what Φ can resolve near
+    /// the minimum, no increase beyond rounding.
+    fn accepts(&self, alpha: f64, phi_trial: f64) -> bool {
+        phi_trial.is_finite()
+            && (phi_trial <= self.phi + 1e-4 * alpha * self.slope
+                || alpha * self.step_max <= 10.0 * self.tol
+                    && phi_trial <= self.phi + 1e-12 * self.phi.abs().max(f64::MIN_POSITIVE))
+    }
 }
 
 fn apply(pat: &Pattern, x: &mut [Vec3], dx: &[f64], alpha: f64) {

@@ -1,6 +1,7 @@
 //! Solver parameters: integrator, damping, tolerances, sub-step control.
 
 use crate::linsolve::LinearOptions;
+use crate::Hessian;
 
 /// The time integrator.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -117,15 +118,15 @@ pub struct SolverParams {
     pub linear: LinearOptions,
 }
 
-/// Element Hessians for Newton.
+/// How Newton picks the element Hessians ([`crate::Hessian`]) of a sub-step.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Default)]
 pub enum HessianChoice {
-    /// Exact Hessians (quadratic convergence near the solution; may need regularisation).
-    Exact,
-    /// Positive-semidefinite per element ([`crate::Hessian::Projected`]): robust far from
-    /// equilibrium, linear convergence where hinges stay far from their rest angle.
-    Projected,
-    /// Exact until an iteration needs a shift or a backtrack, then projected.
+    /// Always this kind: [`Hessian::Exact`] converges quadratically near the solution but may
+    /// need regularisation; [`Hessian::Projected`] is robust far from equilibrium and
+    /// converges linearly where hinges stay far from their rest angle.
+    Fixed(Hessian),
+    /// Exact until an iteration needs a diagonal shift or a backtrack, then projected for the
+    /// rest of the sub-step.
     #[default]
     Adaptive,
 }

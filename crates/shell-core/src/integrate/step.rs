@@ -3,14 +3,17 @@
 //! sub-step back after easy steps, and giving up with a clear error below a minimum.
 
 use super::explicit::explicit_substep;
-use super::newton::{minimize, Buffers, NoLimit, Objective, StepLimiter};
+use super::newton::{
+    minimize, Buffers, LinearSystem, NewtonFailure, NewtonReport, NewtonSettings, NoLimit,
+    Objective, Problem, StepLimiter,
+};
 use super::params::{Integrator, SolverParams};
 use crate::assembly::{Assembler, Pattern};
 use crate::constraints::Pins;
 use crate::diagnostics::StepDiagnostics;
-use crate::linsolve::LinearSolver;
+use crate::linsolve::{LinearSolver, SolveError};
 use crate::schedule::Schedule;
-use crate::{GradientSink, ShellModel, State, Vec3};
+use crate::{CoreError, Eval, GradientSink, Hessian, ShellModel, State, Vec3};
 
 /// Why a step could not be taken.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -22,12 +25,47 @@ pub enum StepError {
         t: f64,
         /// The last sub-step tried.
         substep: f64,
-        /// What went wrong.
-        reason: String,
+        /// What went wrong in that sub-step.
+        reason: SubstepFailure,
     },
     /// Bad parameters or inputs.
     #[error("{0}")]
     Invalid(String),
+    /// The model cannot be evaluated at the state (building the pattern, or the step's
+    /// final diagnostics).
+    #[error(transparent)]
+    Model(#[from] CoreError),
+    /// The linear solver could not be set up for the pattern.
+    #[error(transparent)]
+    Linear(#[from] SolveError),
+}
+
+/// Why one sub-step was rejected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SubstepFailure {
+    /// The implicit solve failed.
+    #[error(transparent)]
+    Newton(#[from] NewtonFailure),
+    /// The model rejected the state or the schedule's rest angles.
+    #[error(transparent)]
+    Model(#[from] CoreError),
+    /// Positions or velocities became NaN or infinite.
+    #[error("the state became NaN or infinite")]
+    NotFinite,
+    /// The energy after the sub-step is not finite.
+    #[error("energy is {energy} after the sub-step")]
+    EnergyNotFinite {
+        /// The energy (J).
+        energy: f64,
+    },
+    /// Elastic + kinetic energy grew by more than the blow-up factor allows.
+    #[error("energy grew from {before:.3e} J to {after:.3e} J in one sub-step (blow-up)")]
+    BlowUp {
+        /// Before the sub-step (J).
+        before: f64,
+        /// After it (J).
+        after: f64,
+    },
 }
 
 /// Everything the driver keeps between steps: the sparsity pattern and symbolic
@@ -67,9 +105,8 @@ impl Workspace {
         };
         if !fresh {
             let (dof, nd) = pins.dof_map(n);
-            let pat =
-                Pattern::new(model, x, dof, nd).map_err(|e| StepError::Invalid(e.to_string()))?;
-            let solver = LinearSolver::new(&pat).map_err(|e| StepError::Invalid(e.0))?;
+            let pat = Pattern::new(model, x, dof, nd)?;
+            let solver = LinearSolver::new(&pat)?;
             self.buffers = Some(Buffers::new(&pat, n));
             self.pattern = Some(pat);
             self.solver = Some(solver);
@@ -157,21 +194,22 @@ pub fn step_with(
         let saved = state.clone();
         let outcome = substep(params, model, state, pins, schedule, h, ws, floor, limiter);
         match outcome {
-            Ok(iters) => {
+            Ok(rep) => {
                 model.update_angle_branches(&state.x);
                 diag.substeps += 1;
                 diag.min_substep = diag.min_substep.min(h);
-                diag.newton_iterations += iters.0;
-                diag.line_search_steps += iters.1;
-                diag.assembly_seconds += iters.3;
-                if params.adaptive && iters.0 <= 4 {
+                diag.newton_iterations += rep.iterations;
+                diag.line_search_steps += rep.backtracks;
+                diag.assembly_seconds += rep.assembly_seconds;
+                if params.adaptive && rep.iterations <= 4 {
                     h = (2.0 * h).min(dt);
                 }
             }
             Err(reason) => {
                 *state = saved;
                 diag.rejected += 1;
-                let _ = schedule.apply(model, state.t);
+                // The rest angles of the restored time were accepted before.
+                schedule.apply(model, state.t)?;
                 if !params.adaptive || h / 2.0 < min_h {
                     return Err(StepError::Diverged {
                         t: state.t,
@@ -193,9 +231,7 @@ pub fn step_with(
     diag.solve_seconds = stats.solve_seconds - stats0.solve_seconds;
     diag.t = state.t;
     let mut g = GradientSink::new(state.len());
-    diag.energy = model
-        .eval(&state.x, false, &mut g)
-        .map_err(|e| StepError::Invalid(e.to_string()))?;
+    diag.energy = model.eval(&state.x, Eval::Gradient, &mut g)?;
     // The physical residual: net force per mass on free vertices.
     diag.residual = (0..state.len())
         .filter(|&v| !pins.is_pinned(v))
@@ -218,7 +254,8 @@ fn energies(model: &ShellModel, state: &State, masses: &[f64]) -> (f64, f64) {
     }
 }
 
-/// One sub-step; returns (Newton iterations, backtracks, residual, assembly seconds).
+/// One sub-step of length `h`; returns what its solve did (one iteration for the explicit
+/// integrators).
 #[allow(clippy::too_many_arguments)]
 fn substep(
     params: &SolverParams,
@@ -230,11 +267,11 @@ fn substep(
     ws: &mut Workspace,
     floor: f64,
     limiter: &mut dyn StepLimiter,
-) -> Result<(usize, usize, f64, f64), String> {
+) -> Result<NewtonReport, SubstepFailure> {
     let t1 = state.t + h;
     // Rest angles of the step's end: what the implicit methods solve for. Their work on the
     // sheet shows up as elastic energy at the old positions.
-    schedule.apply(model, t1).map_err(|e| e.to_string())?;
+    schedule.apply(model, t1)?;
     // Pins that moved since the last step jump to their targets now (a prescribed
     // displacement, not motion to integrate); pinned vertices carry no velocity.
     for v in 0..state.len() {
@@ -256,62 +293,52 @@ fn substep(
                 h,
                 params.damping.mass,
                 params.integrator == Integrator::SymplecticEuler,
-            )
-            .map_err(|e| e.to_string())?;
-            (1, 0, 0.0, 0.0)
+            )?;
+            NewtonReport {
+                iterations: 1,
+                ..NewtonReport::default()
+            }
         }
         _ => implicit_substep(params, model, state, pins, h, ws, limiter)?,
     };
     state.t = t1;
     if !state.is_finite() {
-        return Err("the state became NaN or infinite".into());
+        return Err(SubstepFailure::NotFinite);
     }
     let (e1, v1) = energies(model, state, &masses);
     if !e1.is_finite() {
-        return Err(format!("energy is {e1} after the sub-step"));
+        return Err(SubstepFailure::EnergyNotFinite { energy: e1 });
     }
     // Loads can release energy (falling under gravity); allow that plus the blow-up factor.
     let released = (v0 - v1).max(0.0);
     if e1 > params.blowup_factor * (e0 + released) + floor {
-        return Err(format!(
-            "energy grew from {e0:.3e} J to {e1:.3e} J in one sub-step (blow-up)"
-        ));
+        return Err(SubstepFailure::BlowUp {
+            before: e0,
+            after: e1,
+        });
     }
     Ok(out)
 }
 
-fn implicit_substep(
+/// The integrator's quadratic terms for a sub-step of length `h` from `state`.
+fn objective(
     params: &SolverParams,
     model: &ShellModel,
-    state: &mut State,
-    pins: &Pins,
+    state: &State,
+    pat: &Pattern,
     h: f64,
-    ws: &mut Workspace,
-    limiter: &mut dyn StepLimiter,
-) -> Result<(usize, usize, f64, f64), String> {
+) -> Result<Objective, CoreError> {
     let n = state.len();
-    let pat = ws.pattern.as_ref().expect("prepared");
-    let solver = ws.solver.as_mut().expect("prepared");
-    let buf = ws.buffers.as_mut().expect("prepared");
-    let masses = &ws.masses;
     let d = params.damping;
-    let (inertia, x_hat, mass_damping, stiffness_damping, x_bar): (
-        f64,
-        Vec<Vec3>,
-        f64,
-        f64,
-        Vec<Vec3>,
-    ) = match params.integrator {
-        Integrator::BackwardEuler => {
-            let xh: Vec<Vec3> = (0..n).map(|v| state.x[v] + h * state.v[v]).collect();
-            (
-                1.0 / (h * h),
-                xh,
-                d.mass / h,
-                d.stiffness / h,
-                state.x.clone(),
-            )
-        }
+    let mut obj = match params.integrator {
+        Integrator::BackwardEuler => Objective {
+            inertia: 1.0 / (h * h),
+            x_hat: (0..n).map(|v| state.x[v] + h * state.v[v]).collect(),
+            mass_damping: d.mass / h,
+            stiffness_damping: d.stiffness / h,
+            x_bar: state.x.clone(),
+            k0: None,
+        },
         Integrator::Newmark { beta, gamma } => {
             let xh: Vec<Vec3> = (0..n)
                 .map(|v| state.x[v] + h * state.v[v] + h * h * (0.5 - beta) * state.a[v])
@@ -323,59 +350,73 @@ fn implicit_substep(
                 })
                 .collect();
             let c = gamma / (beta * h);
-            (1.0 / (beta * h * h), xh, d.mass * c, d.stiffness * c, xb)
+            Objective {
+                inertia: 1.0 / (beta * h * h),
+                x_hat: xh,
+                mass_damping: d.mass * c,
+                stiffness_damping: d.stiffness * c,
+                x_bar: xb,
+                k0: None,
+            }
         }
-        Integrator::QuasiStatic => (0.0, state.x.clone(), 0.0, 0.0, state.x.clone()),
+        Integrator::QuasiStatic => Objective {
+            inertia: 0.0,
+            x_hat: state.x.clone(),
+            mass_damping: 0.0,
+            stiffness_damping: 0.0,
+            x_bar: state.x.clone(),
+            k0: None,
+        },
         _ => unreachable!("explicit handled by the caller"),
     };
     // K₀: the Hessian at the step's start, for stiffness damping.
-    let k0 = if stiffness_damping > 0.0 {
+    if obj.stiffness_damping > 0.0 {
         let mut vals = vec![0.0; pat.nnz()];
         let mut g = vec![0.0; pat.n];
         let mut asm = Assembler::new(pat, &mut vals, &mut g);
-        model
-            .eval(&state.x, true, &mut asm)
-            .map_err(|e| e.to_string())?;
-        Some(vals)
-    } else {
-        None
-    };
-    let obj = Objective {
-        inertia,
-        x_hat: &x_hat,
-        mass_damping,
-        stiffness_damping,
-        x_bar: &x_bar,
-        k0: k0.as_deref(),
-    };
+        model.eval(&state.x, Eval::Hessian(Hessian::Exact), &mut asm)?;
+        obj.k0 = Some(vals);
+    }
+    Ok(obj)
+}
+
+fn implicit_substep(
+    params: &SolverParams,
+    model: &ShellModel,
+    state: &mut State,
+    pins: &Pins,
+    h: f64,
+    ws: &mut Workspace,
+    limiter: &mut dyn StepLimiter,
+) -> Result<NewtonReport, SubstepFailure> {
+    let n = state.len();
+    let pat = ws.pattern.as_ref().expect("prepared");
+    let obj = objective(params, model, state, pat, h)?;
     let x_old = state.x.clone();
     // Start from the inertial prediction (static: the current shape); pins at their targets.
-    let mut x = if params.integrator == Integrator::QuasiStatic {
-        state.x.clone()
-    } else {
-        x_hat.clone()
-    };
+    let mut x = obj.x_hat.clone();
     for (v, xv) in x.iter_mut().enumerate() {
         if let Some(t) = pins.target(v) {
             *xv = t;
         }
     }
-    let scale = mean_rest_edge(model);
-    let rep = minimize(
+    let problem = Problem {
         model,
-        &obj,
-        masses,
-        &mut x,
-        pat,
-        solver,
-        buf,
-        &params.linear,
-        params.max_newton_iterations,
-        params.step_tolerance * scale,
-        params.hessian,
-        limiter,
-    )
-    .map_err(|f| f.to_string())?;
+        objective: &obj,
+        masses: &ws.masses,
+        pattern: pat,
+    };
+    let settings = NewtonSettings {
+        linear: params.linear,
+        max_iterations: params.max_newton_iterations,
+        tolerance: params.step_tolerance * mean_rest_edge(model),
+        hessian: params.hessian,
+    };
+    let mut system = LinearSystem {
+        solver: ws.solver.as_mut().expect("prepared"),
+        buffers: ws.buffers.as_mut().expect("prepared"),
+    };
+    let rep = minimize(&problem, &settings, &mut x, &mut system, limiter)?;
     // Velocities and accelerations from the new positions.
     for v in 0..n {
         let (vn, an) = match params.integrator {
@@ -384,7 +425,7 @@ fn implicit_substep(
                 (vn, (vn - state.v[v]) / h)
             }
             Integrator::Newmark { beta, gamma } => {
-                let an = (x[v] - x_hat[v]) / (beta * h * h);
+                let an = (x[v] - obj.x_hat[v]) / (beta * h * h);
                 (
                     state.v[v] + h * ((1.0 - gamma) * state.a[v] + gamma * an),
                     an,
@@ -401,12 +442,7 @@ fn implicit_substep(
         }
     }
     state.x = x;
-    Ok((
-        rep.iterations,
-        rep.backtracks,
-        rep.residual,
-        rep.assembly_seconds,
-    ))
+    Ok(rep)
 }
 
 /// Mean rest edge length of the model's faces (the length scale of tolerances).

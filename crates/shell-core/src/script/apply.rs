@@ -6,9 +6,8 @@ use std::ops::ControlFlow;
 use fold_mesh::{Mesh, Resolution};
 
 use super::parse::{fold_creases, material, resolve};
-use super::types::{FoldStep, MeshSpec, PinSpec, RampName, Script, Step};
+use super::types::{FoldStep, MeshSpec, PinSpec, Script, Step};
 use crate::energy::AngleParam;
-use crate::schedule::Ramp;
 use crate::{
     CreaseLine, Integrator, ModelOptions, SimError, Simulation, SolverParams, StepDiagnostics, Vec3,
 };
@@ -88,13 +87,8 @@ pub fn apply(
                 run_for(sim, dt, f.duration, false, &mut event).map_err(fail)?;
             }
             Step::FoldAll(f) => {
-                sim.fold_pattern(
-                    f.percent / 100.0,
-                    f.duration,
-                    ramp_of(f.ramp),
-                    param_of(f.tan),
-                )
-                .map_err(fail)?;
+                sim.fold_pattern(f.percent / 100.0, f.duration, f.ramp, param_of(f.tan))
+                    .map_err(fail)?;
                 run_for(sim, dt, f.duration, false, &mut event).map_err(fail)?;
             }
             Step::Pin(p) => pin(sim, p, w, h, true).map_err(fail)?,
@@ -105,13 +99,6 @@ pub fn apply(
         }
     }
     Ok(())
-}
-
-fn ramp_of(r: RampName) -> Ramp {
-    match r {
-        RampName::Linear => Ramp::Linear,
-        RampName::Smoothstep => Ramp::Smoothstep,
-    }
 }
 
 fn param_of(tan: bool) -> AngleParam {
@@ -125,7 +112,7 @@ fn param_of(tan: bool) -> AngleParam {
 /// Cuts a fold step's creases and schedules their ramps (no time passes).
 fn cut_fold(sim: &mut Simulation, f: &FoldStep, w: f64, h: f64) -> Result<usize, SimError> {
     let creases = fold_lines(f, w, h).map_err(SimError::Invalid)?;
-    sim.fold(&creases, f.duration, ramp_of(f.ramp), param_of(f.tan))?;
+    sim.fold(&creases, f.duration, f.ramp, param_of(f.tan))?;
     Ok(creases.len())
 }
 

@@ -5,11 +5,10 @@ use fold_mesh::fold_format::{read_fold_with, ImportOptions};
 
 use super::apply::simulation_of;
 use super::types::{
-    FoldAllStep, MaterialSpec, MeshSpec, PaperSpec, RampName, Script, SettleStep, SolverSpec, Step,
-    ViewSpec,
+    FoldAllStep, MaterialSpec, MeshSpec, PaperSpec, Script, SettleStep, SolverSpec, Step, ViewSpec,
 };
 use super::ScriptError;
-use crate::Simulation;
+use crate::{Ramp, Simulation};
 
 /// How to fold a FOLD crease pattern.
 #[derive(Clone, Debug, PartialEq)]
@@ -121,7 +120,7 @@ pub fn pattern_script(
             Step::FoldAll(FoldAllStep {
                 percent: run.percent,
                 duration: run.duration,
-                ramp: RampName::Linear,
+                ramp: Ramp::Linear,
                 tan: false,
             }),
             Step::Settle(SettleStep {

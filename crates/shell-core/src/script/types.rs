@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::Ramp;
+
 /// A whole fold script.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -237,7 +239,7 @@ pub struct FoldAllStep {
     pub duration: f64,
     /// "linear" (default) or "smoothstep".
     #[serde(default)]
-    pub ramp: RampName,
+    pub ramp: Ramp,
     /// Use 2 tan(θ/2) (stiffer near 180°; needs percent < 100 for ±180° creases).
     #[serde(default)]
     pub tan: bool,
@@ -264,7 +266,7 @@ pub struct FoldStep {
     pub duration: f64,
     /// "linear" (default) or "smoothstep".
     #[serde(default)]
-    pub ramp: RampName,
+    pub ramp: Ramp,
     /// Use 2 tan(θ/2) for these creases (stiffer near 180°). Default false.
     #[serde(default)]
     pub tan: bool,
@@ -284,17 +286,6 @@ pub struct CreaseSpec {
     pub to: Point,
     /// Degrees, + valley, − mountain.
     pub angle: f64,
-}
-
-/// Ramp shape name.
-#[derive(Copy, Clone, Debug, PartialEq, Eq, Deserialize, Serialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum RampName {
-    /// Linear in time.
-    #[default]
-    Linear,
-    /// Zero rate at both ends.
-    Smoothstep,
 }
 
 /// What to pin or unpin: points, every vertex on a segment, or every vertex in a rectangle.

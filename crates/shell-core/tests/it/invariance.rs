@@ -1,12 +1,11 @@
 //! Rigid-motion invariance: energy unchanged under rotation + translation, forces sum to
 //! zero, zero net torque, translations in the Hessian's null space.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use fold_mesh::{Crease, InsertOptions, Mesh, Resolution};
 use rand::Rng;
 use shell_core::{AngleParam, DenseSink, Material, MembraneModel, ModelOptions, ShellModel, Vec3};
+use shell_core::{Eval, Hessian};
 
 fn creased_model(membrane: MembraneModel) -> ShellModel {
     let mut mesh = Mesh::rectangle(0.04, 0.03, Resolution::EdgeLength(0.006)).unwrap();
@@ -86,7 +85,9 @@ fn energy_and_forces_are_rigid_motion_invariant() {
         }
         // Translations are in the Hessian's null space.
         let mut sink = DenseSink::new(model.n_vertices());
-        model.eval(&y, true, &mut sink).unwrap();
+        model
+            .eval(&y, Eval::Hessian(Hessian::Exact), &mut sink)
+            .unwrap();
         let n = sink.dim;
         let hmax = sink.hess.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         for d in 0..3 {

@@ -10,6 +10,7 @@ use shell_core::energy::{
 use shell_core::{
     CoreError, Element, ElementSink, Material, MembraneModel, ModelOptions, ShellModel, Vec3,
 };
+use shell_core::{Eval, Hessian};
 
 /// A sink that fails on any NaN it is handed.
 struct NanCheck(usize);
@@ -59,7 +60,9 @@ fn near_zero_area_faces_are_finite() {
             let mut x = base();
             x[2] = Vec3::new(0.005, height, 0.3 * height);
             let mut sink = NanCheck(0);
-            let e = model.eval(&x, true, &mut sink).unwrap();
+            let e = model
+                .eval(&x, Eval::Hessian(Hessian::Exact), &mut sink)
+                .unwrap();
             assert!(e.total().is_finite(), "height {height}: {e:?}");
             assert_eq!(sink.0, 2 + 1 + 4);
         }
@@ -105,7 +108,9 @@ fn coincident_vertices() {
     // Edge ends coincide.
     let mut x = base();
     x[1] = x[0];
-    let err = model.eval(&x, true, &mut NanCheck(0)).unwrap_err();
+    let err = model
+        .eval(&x, Eval::Hessian(Hessian::Exact), &mut NanCheck(0))
+        .unwrap_err();
     assert!(err.to_string().contains("zero length"), "{err}");
     // All four vertices at one point.
     let x = vec![Vec3::new(1.0, 2.0, 3.0); 4];
@@ -171,7 +176,7 @@ fn theta_through_plus_minus_pi() {
                 assert!(a > 0.0 && (a - (2.0 * PI - t)).abs() < 1e-9, "{deg}: {a}");
             }
             let mut sink = NanCheck(0);
-            match model.eval(&x, true, &mut sink) {
+            match model.eval(&x, Eval::Hessian(Hessian::Exact), &mut sink) {
                 Ok(e) => {
                     assert!(!e.total().is_nan());
                     if param == AngleParam::Theta {
@@ -226,7 +231,10 @@ fn overflowing_positions_are_reported_not_nan() {
     // reports a non-finite energy by name instead of passing NaN on.
     let model = two_faces(MembraneModel::StVenantKirchhoff, AngleParam::Theta);
     let x: Vec<Vec3> = base().iter().map(|p| p * 1e160).collect();
-    for result in [model.eval(&x, true, &mut NanCheck(0)), model.energy(&x)] {
+    for result in [
+        model.eval(&x, Eval::Hessian(Hessian::Exact), &mut NanCheck(0)),
+        model.energy(&x),
+    ] {
         match result {
             Err(CoreError::NotFinite {
                 element: Element::Face { index: 0, .. },

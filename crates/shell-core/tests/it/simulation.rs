@@ -1,6 +1,7 @@
 //! The folding engine: surgery is energy-neutral, folds reach their targets, state follows.
 
 use fold_mesh::{Mesh, Resolution};
+use shell_core::Eval;
 use shell_core::{
     energy::AngleParam, CreaseLine, GradientSink, Integrator, Material, ModelOptions, Ramp,
     Simulation, SolverParams,
@@ -19,7 +20,10 @@ fn sim(integrator: Integrator) -> Simulation {
 
 fn energy_and_forces(s: &Simulation) -> (f64, Vec<f64>) {
     let mut g = GradientSink::new(s.mesh().n_vertices());
-    let e = s.model().eval(&s.state().x, false, &mut g).unwrap();
+    let e = s
+        .model()
+        .eval(&s.state().x, Eval::Gradient, &mut g)
+        .unwrap();
     (e.total(), g.grad)
 }
 

@@ -7,6 +7,7 @@ use shell_core::{
     AngleParam, CoreError, CreaseModel, DenseSink, ElementSink, Material, ModelOptions, ShellModel,
     TripletSink, Vec3,
 };
+use shell_core::{Eval, Hessian};
 
 /// Records every element call.
 #[derive(Default)]
@@ -69,7 +70,12 @@ fn eval_streams_every_element_and_sums_to_the_breakdown() {
     let x = deformed(&model);
     for hessian in [false, true] {
         let mut rec = Recorder::default();
-        let e = model.eval(&x, hessian, &mut rec).unwrap();
+        let eval = if hessian {
+            Eval::Hessian(Hessian::Exact)
+        } else {
+            Eval::Gradient
+        };
+        let e = model.eval(&x, eval, &mut rec).unwrap();
         let nf = mesh.n_faces();
         let nh = model.hinges().len();
         let nv = model.n_vertices();
@@ -244,8 +250,12 @@ fn triplets_match_the_dense_hessian() {
     let x = deformed(&model);
     let mut dense = DenseSink::new(model.n_vertices());
     let mut trip = TripletSink::new(model.n_vertices());
-    model.eval(&x, true, &mut dense).unwrap();
-    model.eval(&x, true, &mut trip).unwrap();
+    model
+        .eval(&x, Eval::Hessian(Hessian::Exact), &mut dense)
+        .unwrap();
+    model
+        .eval(&x, Eval::Hessian(Hessian::Exact), &mut trip)
+        .unwrap();
     assert_eq!(dense.grad, trip.grad);
     let n = dense.dim;
     let mut lower = vec![0.0; n * n];

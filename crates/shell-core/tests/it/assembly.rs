@@ -6,6 +6,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use shell_core::assembly::{sym_matvec, Assembler, Pattern};
 use shell_core::linsolve::{LinearOptions, LinearSolver};
+use shell_core::{Eval, Hessian};
 use shell_core::{Material, ModelOptions, Pins, ShellModel, Vec3};
 
 fn setup() -> (Mesh, ShellModel, Vec<Vec3>, Pins) {
@@ -59,7 +60,9 @@ fn assemble(model: &ShellModel, pat: &Pattern, x: &[Vec3]) -> (Vec<f64>, Vec<f64
     let mut vals = vec![0.0; pat.nnz()];
     let mut g = vec![0.0; pat.n];
     let mut asm = Assembler::new(pat, &mut vals, &mut g);
-    model.eval(x, true, &mut asm).unwrap();
+    model
+        .eval(x, Eval::Hessian(Hessian::Exact), &mut asm)
+        .unwrap();
     (vals, g)
 }
 

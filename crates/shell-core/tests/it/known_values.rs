@@ -7,6 +7,7 @@ use fold_mesh::{Mesh, Resolution};
 use shell_core::{
     AngleParam, CoreError, Material, MembraneModel, ModelOptions, NullSink, ShellModel, Vec3,
 };
+use shell_core::{Eval, Hessian};
 
 fn paper() -> Material {
     Material::preset("printer-paper").unwrap()
@@ -232,7 +233,10 @@ fn tan_form_at_and_near_180_degrees() {
     assert!(g.iter().all(|v| v.is_finite()));
     let mut sink = NullSink;
     assert_eq!(
-        model.eval(&x180, true, &mut sink).unwrap().bend,
+        model
+            .eval(&x180, Eval::Hessian(Hessian::Exact), &mut sink)
+            .unwrap()
+            .bend,
         f64::INFINITY
     );
 
@@ -265,7 +269,9 @@ fn tan_form_stiffness_near_180_degrees() {
         let t = deg.to_radians();
         model.set_rest_angle(0, -t).unwrap();
         let mut sink = HingeHessian(f64::NAN);
-        model.eval(&rotated(t), true, &mut sink).unwrap();
+        model
+            .eval(&rotated(t), Eval::Hessian(Hessian::Exact), &mut sink)
+            .unwrap();
         sink.0
     };
     let flat = hess_norm(0.0);

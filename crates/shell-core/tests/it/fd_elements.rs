@@ -3,9 +3,7 @@
 //! (~(h/L)² ≈ 1e-10) and the rounding error (~ε L/h ≈ 1e-11) are both far below the 1e-6
 //! tolerance. Run with `--nocapture` to see the worst errors measured.
 
-mod common;
-
-use common::*;
+use crate::common::*;
 use fold_mesh::{Crease, EdgeKind, InsertOptions, Mesh, Resolution};
 use nalgebra::{Rotation3, Unit};
 use rand::Rng;
@@ -14,6 +12,7 @@ use shell_core::energy::*;
 use shell_core::{
     AngleParam, CreaseModel, DenseSink, Material, MembraneModel, ModelOptions, ShellModel, Vec3,
 };
+use shell_core::{Eval, Hessian};
 
 const TOL: f64 = 1e-6;
 const TRIALS: usize = 300;
@@ -311,7 +310,9 @@ fn check_global(crease: CreaseModel, membrane: MembraneModel, seed: u64) -> (f64
         let f = |v: &[f64]| model.energy(&unflatten(v)).unwrap().total();
         let gf = |v: &[f64]| model.gradient(&unflatten(v)).unwrap().1;
         let mut sink = DenseSink::new(model.n_vertices());
-        let e = model.eval(&x, true, &mut sink).unwrap();
+        let e = model
+            .eval(&x, Eval::Hessian(Hessian::Exact), &mut sink)
+            .unwrap();
         let (e2, g) = model.gradient(&x).unwrap();
         assert!((e.total() - e2.total()).abs() <= 1e-12 * e.total().abs());
         assert_eq!(g, sink.grad);

@@ -1,0 +1,18 @@
+//! shell-core's integration tests in one binary (one module per file), so that the suite
+//! links once.
+
+mod common;
+
+mod assembly;
+mod cylinder;
+mod fd_elements;
+mod invariance;
+mod known_values;
+mod material;
+mod model_api;
+mod projected;
+mod reference;
+mod robustness;
+mod script;
+mod simulation;
+mod solver;
