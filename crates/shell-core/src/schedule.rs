@@ -167,3 +167,33 @@ impl Schedule {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Ramp;
+
+    #[test]
+    fn ramps_read_the_names_they_print_and_list_them_when_unknown() {
+        for r in Ramp::ALL {
+            assert_eq!(r.name().parse::<Ramp>(), Ok(r));
+            assert_eq!(r.to_string(), r.name());
+        }
+        assert_eq!(
+            "cubic".parse::<Ramp>(),
+            Err("unknown ramp \"cubic\"; known: linear, smoothstep".to_string())
+        );
+    }
+
+    #[test]
+    fn scripts_name_ramps_as_from_str_does() {
+        #[derive(serde::Deserialize)]
+        struct Step {
+            ramp: Ramp,
+        }
+        for r in Ramp::ALL {
+            let s: Step = toml::from_str(&format!("ramp = \"{}\"", r.name())).unwrap();
+            assert_eq!(s.ramp, r);
+        }
+        assert!(toml::from_str::<Step>("ramp = \"cubic\"").is_err());
+    }
+}

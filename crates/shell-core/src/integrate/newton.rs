@@ -486,3 +486,46 @@ pub(crate) fn residual(pat: &Pattern, masses: &[f64], grad: &[f64]) -> f64 {
     }
     r
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Material, ModelOptions, Pins};
+    use fold_mesh::{Mesh, Resolution};
+
+    #[test]
+    fn a_failed_factorisation_names_the_vertex_and_its_material_point() {
+        let mesh = Mesh::rectangle(0.1, 0.05, Resolution::EdgeLength(0.02)).unwrap();
+        let model = ShellModel::new(
+            &mesh,
+            &Material::preset("kami").unwrap(),
+            &ModelOptions::default(),
+        )
+        .unwrap();
+        let x = model.rest_positions().to_vec();
+        let mut pins = Pins::new(model.n_vertices());
+        pins.pin(0, x[0]);
+        pins.pin(1, x[1]);
+        let (dof, n) = pins.dof_map(model.n_vertices());
+        let pat = Pattern::new(&model, &x, dof, n).unwrap();
+        // Dof 7 is the second component of the third free vertex: vertex 4, as 0 and 1 are
+        // pinned.
+        let source = SolveError::NotPositiveDefinite { dof: 7, shift: 1e3 };
+        let failure = NewtonFailure::linear(source, &pat, &model);
+        let NewtonFailure::Linear {
+            vertex, material, ..
+        } = &failure
+        else {
+            panic!("expected a linear failure, got {failure:?}");
+        };
+        assert_eq!(*vertex, Some(4));
+        let p = x[4];
+        assert_eq!(*material, Some([p.x, p.y]));
+        let message = failure.to_string();
+        assert!(
+            message.contains("not positive definite at free dof 7")
+                && message.contains(&format!("vertex 4 (u, v) = ({:.5}, {:.5}) m", p.x, p.y)),
+            "{message}"
+        );
+    }
+}

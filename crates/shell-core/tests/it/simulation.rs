@@ -4,7 +4,7 @@ use fold_mesh::{Mesh, Resolution};
 use shell_core::Eval;
 use shell_core::{
     energy::AngleParam, CreaseLine, GradientSink, Integrator, Material, ModelOptions, Ramp,
-    Simulation, SolverParams,
+    SimError, Simulation, SolverParams, SurgeryError,
 };
 
 fn sim(integrator: Integrator) -> Simulation {
@@ -310,4 +310,29 @@ fn bad_folds_are_errors_that_name_the_crease() {
         .unwrap_err();
     assert!(e.to_string().contains("200"), "{e}");
     assert_eq!(s.topology_version(), 0);
+}
+
+#[test]
+fn a_vertex_off_the_sheet_is_an_error_that_names_the_point_and_keeps_the_mesh() {
+    let mut s = sim(Integrator::BackwardEuler);
+    let faces = s.mesh().n_faces();
+    let e = s.add_vertex([0.25, 0.05]).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            SimError::Vertex {
+                at: [0.25, 0.05],
+                source: SurgeryError::Mesh(_)
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(
+        e.to_string().starts_with("vertex at (0.25, 0.05) m: "),
+        "{e}"
+    );
+    assert_eq!((s.mesh().n_faces(), s.topology_version()), (faces, 0));
+    let v = s.add_vertex([0.0333, 0.0555]).unwrap();
+    assert_eq!(s.mesh().uv(v), [0.0333, 0.0555]);
+    assert_eq!(s.topology_version(), 1);
 }
