@@ -54,7 +54,7 @@ fn elastica_matches_the_published_values() {
 fn rollup_to_a_circle() {
     // φ = 2π on 20 elements along L, rows across the strip, quasi-static in 4 increments. At
     // this curvature the kami strip is a wide plate (Searle parameter b²/(R t) ≈ 560), so it
-    // bends nearly cylindrically with the plate stiffness D, as the EI = D·b says.
+    // bends nearly cylindrically with the plate stiffness D: the reference is EI = D·b.
     // Measured: moment 0.01 % and energy 0.06 % off, every free vertex within 0.10 % of L of
     // the circle.
     let r = rollup::run(
