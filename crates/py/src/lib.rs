@@ -1,10 +1,12 @@
 //! Python bindings of shellfold: the native module `shellfold._shellfold`, built by maturin.
 //!
 //! The Python package `shellfold` (in `python/shellfold`) re-exports these classes and adds
-//! `run_script`, which calls [`run_cli`] (the `shellfold` command line as a library). Every
+//! `run_script`, which calls `run_cli` (the `shellfold` command line as a library). Every
 //! array that goes to Python is a fresh copy; every array that comes in is checked for shape,
 //! dtype and finiteness before it reaches the engine, so no Rust panic crosses the boundary
 //! (a panic would be a bug; long calls still catch one and raise `SimulationError`).
+
+#![warn(missing_docs)]
 
 use pyo3::prelude::*;
 
