@@ -757,3 +757,15 @@ fn missing_paths_outside_paths_and_broken_links_are_reported() {
     );
     assert!(problems[5].contains("`scripts/*.py`"), "{problems:#?}");
 }
+
+#[test]
+fn the_exempt_outputs_are_ignored_by_git() {
+    let ignore = fs::read_to_string(repo_root().join(".gitignore")).expect(".gitignore");
+    let ignored: Vec<&str> = ignore.lines().map(str::trim).collect();
+    for out in OUTPUTS {
+        assert!(
+            ignored.contains(out),
+            "{out} is exempt as an output but .gitignore does not ignore it"
+        );
+    }
+}
