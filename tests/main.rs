@@ -4,3 +4,4 @@
 mod assets;
 mod cli;
 mod common;
+mod docs;
