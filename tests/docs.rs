@@ -693,7 +693,7 @@ fn the_subcommands_come_from_the_command_enum() {
 #[test]
 fn documented_commands_that_exist_pass() {
     let text = "```sh\n\
-        cargo test -p shell-core --test reference\n\
+        cargo test -p shell-core --test it reference::\n\
         cargo bench -p fold-mesh --bench insert_fold -- quick\n\
         cargo run --release -p shellfold-cli -- run assets/dog.toml --out out/\n\
         cd fuzz && cargo +nightly fuzz run insert_segment\n\

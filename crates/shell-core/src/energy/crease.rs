@@ -35,7 +35,7 @@ pub enum CreaseModel {
     },
 }
 
-/// The default `L*` = 5 mm: a placeholder of the order of the paper-like sheets of
+/// The default `L*` = 5 mm: of the order of the paper-like sheets of
 /// Lechenault et al., not a measurement for any particular paper.
 pub const DEFAULT_CREASE_LENGTH_SCALE: f64 = 5e-3;
 

@@ -1,5 +1,5 @@
 //! Reference problems with known answers, shared by the CI accuracy test
-//! (`tests/reference.rs`) and the speed-against-accuracy bench (`benches/speed_accuracy.rs`).
+//! (`tests/it/reference.rs`) and the speed-against-accuracy bench (`benches/speed_accuracy.rs`).
 //!
 //! Each problem runs at a [`Config`] (integrator, dt, mesh edge length, factorisation reuse)
 //! and returns a [`Run`]: its errors against the reference, the work done (wall time, Newton
@@ -16,7 +16,7 @@
 //!
 //! Stiffness used by the references: a narrow strip, free to curve across its width, bends
 //! with [`FREE_STRIP_STIFFNESS`]` · D` in the Discrete Shells hinge model (its effective
-//! bending Poisson ratio is −1/3 on near-equilateral meshes; `tests/solver.rs` measures the
+//! bending Poisson ratio is −1/3 on near-equilateral meshes; `tests/it/solver.rs` measures the
 //! convergence and `docs/solver.md` derives it), so the cantilever references use that
 //! stiffness; the roll-up at φ = 2π is in the wide-plate regime and uses D. Each reports
 //! the error against the other stiffness too.

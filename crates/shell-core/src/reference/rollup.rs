@@ -4,10 +4,10 @@
 //! the reaction moment at the end is `D_eff b φ / L` and the elastic energy
 //! `D_eff b φ² / (2L)`; at φ = 2π the strip closes into a circle of radius L/2π.
 //!
-//! `D_eff` is the plate stiffness D, as the issue's `EI = D·b` says: at φ = 2π the kami
+//! `D_eff` is the plate stiffness D (`EI = D·b`): at φ = 2π the kami
 //! strip (width 25 mm, R = 16 mm, t = 0.07 mm) has a Searle parameter b²/(R t) ≈ 560, the
 //! wide-plate limit, where anticlastic curvature is confined to the edges and the strip
-//! bends cylindrically (`tests/cylinder.rs` calibrates the hinges to D there). A narrow
+//! bends cylindrically (`tests/it/cylinder.rs` calibrates the hinges to D there). A narrow
 //! strip would bend with [`FREE_STRIP_STIFFNESS`]` · D` instead (the cantilevers); the
 //! errors against that are reported too (`moment_vs_8_9d`, `energy_vs_8_9d`).
 //!
