@@ -2,7 +2,7 @@
 //! and derived angles, every malformed-input error, and the export/import round trip.
 
 use std::collections::{BTreeMap, HashMap, HashSet};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use fold_mesh::fold_format::{
     read_fold, read_fold_file, read_fold_value, to_string_pretty, write_fold, ExportOptions,
@@ -16,20 +16,15 @@ use serde_json::{json, Value};
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
-/// The shared Origami Simulator patterns (`$SHELLFOLD_PATTERNS` overrides the location).
+/// The Origami Simulator patterns committed under `assets/patterns/origami-simulator`.
+const PATTERNS: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../assets/patterns/origami-simulator"
+);
+
 fn pattern_path(name: &str) -> PathBuf {
-    let dir = std::env::var_os("SHELLFOLD_PATTERNS")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-                .join("../../../shared/patterns/origami-simulator")
-        });
-    let p = dir.join(name);
-    assert!(
-        p.exists(),
-        "{} not found: the FOLD tests need the shared patterns (set SHELLFOLD_PATTERNS)",
-        p.display()
-    );
+    let p = Path::new(PATTERNS).join(name);
+    assert!(p.exists(), "{} not found in the repository", p.display());
     p
 }
 
