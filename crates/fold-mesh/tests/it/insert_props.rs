@@ -6,6 +6,7 @@
 
 use fold_mesh::{Crease, EdgeKind, FoldId, InsertOptions, Mesh, MeshError, Resolution};
 use proptest::prelude::*;
+use proptest::test_runner::{FailurePersistence, FileFailurePersistence};
 
 #[derive(Clone, Debug)]
 enum Seg {
@@ -176,8 +177,36 @@ fn check(m: &mut Mesh, p: [f64; 2], q: [f64; 2], fold: u32) -> Result<(), TestCa
     Ok(())
 }
 
+/// Failing cases are kept in `insert_props.proptest-regressions` beside this file. Proptest's
+/// default (`SourceParallel`) would look in `tests/proptest-regressions/insert_props.txt`, as
+/// `tests/it/` holds a `main.rs`.
+const REGRESSIONS: FileFailurePersistence =
+    FileFailurePersistence::WithSource("proptest-regressions");
+
+fn config() -> ProptestConfig {
+    ProptestConfig {
+        cases: 512,
+        failure_persistence: Some(Box::new(REGRESSIONS)),
+        ..ProptestConfig::default()
+    }
+}
+
+#[test]
+fn regressions_file_is_found() {
+    let committed = include_str!("insert_props.proptest-regressions")
+        .lines()
+        .filter(|l| l.starts_with("cc "))
+        .count();
+    let loaded = REGRESSIONS.load_persisted_failures2(Some(file!())).len();
+    assert!(committed > 0, "the regressions file lists no seeds");
+    assert_eq!(
+        loaded, committed,
+        "proptest reads the regressions file beside insert_props.rs"
+    );
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+    #![proptest_config(config())]
 
     #[test]
     fn random_segment_sequences(
