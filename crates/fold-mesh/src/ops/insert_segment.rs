@@ -4,7 +4,9 @@
 use crate::geom::{cross, dist, dot, lerp, norm, point_segment, sub, P2};
 use crate::ops::delaunay::AllowAll;
 use crate::ops::{FlipFilter, Location, MoveFilter};
-use crate::{check_finite, Crease, EdgeId, EdgeKind, Mesh, MeshError, Transfer, VertexId};
+use crate::{
+    check_finite, Crease, EdgeId, EdgeKind, HalfedgeId, Mesh, MeshError, Transfer, VertexId,
+};
 
 /// Options of [`Mesh::insert_segment`].
 #[derive(Copy, Clone, Debug)]
@@ -168,27 +170,15 @@ impl Mesh {
             return Err(zero_length(p, q, tol_len));
         }
 
-        let (chain, vertices) = self
+        let Chain {
+            edges: chain,
+            vertices,
+        } = self
             .walk(vp, vq, snap, mrel, moves, &mut tr)
             .map_err(|w| seg_err(&w))?;
-        let mut overwritten = Vec::new();
-        for &e in &chain {
-            let old = self.edge_kind(e);
-            if old.is_crease() {
-                overwritten.push((e, old));
-            }
-            self.set_kind(e, EdgeKind::Crease(crease));
-        }
-        self.next_fold = self.next_fold.max(crease.fold.0 + 1);
+        let overwritten = self.mark_chain(&chain, crease);
         if opts.delaunay {
-            let mut seeds: Vec<EdgeId> = tr.new_edges.clone();
-            for &v in &vertices {
-                for h in self.outgoing(v) {
-                    seeds.push(h.edge());
-                    seeds.push(self.next(h).edge());
-                }
-            }
-            let flipped = self.make_delaunay(seeds, filter);
+            let flipped = self.delaunay_around(&vertices, &tr.new_edges, filter);
             tr.flipped_edges.extend(flipped);
         }
         if let Some(f) = self.any_face_at(vq) {
@@ -205,6 +195,39 @@ impl Mesh {
             overwritten,
             transfer: tr,
         })
+    }
+
+    /// Marks the chain's edges with `crease`; the crease edges of earlier folds it took over,
+    /// with their old kind.
+    fn mark_chain(&mut self, chain: &[EdgeId], crease: Crease) -> Vec<(EdgeId, EdgeKind)> {
+        let mut overwritten = Vec::new();
+        for &e in chain {
+            let old = self.edge_kind(e);
+            if old.is_crease() {
+                overwritten.push((e, old));
+            }
+            self.set_kind(e, EdgeKind::Crease(crease));
+        }
+        self.next_fold = self.next_fold.max(crease.fold.0 + 1);
+        overwritten
+    }
+
+    /// Flips plain edges that `filter` allows back to constrained Delaunay, starting from the
+    /// new edges and the edges around the crease's vertices; the flipped edges.
+    fn delaunay_around(
+        &mut self,
+        vertices: &[VertexId],
+        new_edges: &[EdgeId],
+        filter: &mut dyn FlipFilter,
+    ) -> Vec<EdgeId> {
+        let mut seeds: Vec<EdgeId> = new_edges.to_vec();
+        for &v in vertices {
+            for h in self.outgoing(v) {
+                seeds.push(h.edge());
+                seeds.push(self.next(h).edge());
+            }
+        }
+        self.make_delaunay(seeds, filter)
     }
 
     /// Rejects segments that cross the outline or run along it (for a non-convex sheet or
@@ -282,182 +305,237 @@ impl Mesh {
         mrel: f64,
         moves: &mut dyn MoveFilter,
         tr: &mut Transfer,
-    ) -> Result<(Vec<EdgeId>, Vec<VertexId>), String> {
-        let a0 = self.uv(vp);
-        let b0 = self.uv(vq);
-        let d = sub(b0, a0);
-        let len = norm(d);
-        let s_of = |x: P2| dot(sub(x, a0), d) / (len * len);
-        let off = |x: P2| (cross(d, sub(x, a0)) / len).abs();
-        // The foot of a point on the line, kept strictly inside the segment.
-        let foot = |x: P2| lerp(a0, b0, s_of(x).clamp(1e-9, 1.0 - 1e-9));
+    ) -> Result<Chain, String> {
+        let mut w = Walk {
+            line: Line::new(self.uv(vp), self.uv(vq)),
+            end: vq,
+            snap,
+            mrel,
+            moves,
+            tr,
+        };
+        let mut chain = Chain {
+            edges: Vec::new(),
+            vertices: vec![vp],
+        };
         let mut cur = vp;
-        let mut chain = Vec::new();
-        let mut vertices = vec![vp];
-        let limit = self.n_edges() + 64;
-        for _ in 0..limit {
+        for _ in 0..self.n_edges() + 64 {
             if cur == vq {
-                return Ok((chain, vertices));
+                return Ok(chain);
             }
-            let s_cur = s_of(self.uv(cur));
-            let tol = snap * self.vertex_scale(cur);
-            // (a) An existing edge along the line.
-            let mut best: Option<(f64, crate::HalfedgeId)> = None;
-            for h in self.outgoing(cur) {
-                let w = self.head(h);
-                let pw = self.uv(w);
-                // Strictly between here and the end (which sits at s = 1).
-                let ahead = s_of(pw) > s_cur + 1e-12 && s_of(pw) < 1.0;
-                // The outline is never part of a crease, and only the end may be reached on it:
-                // snapping to an outline vertex where the line grazes the outline would leave
-                // the rest of the line running off or along the paper's edge.
-                let interior =
-                    !self.is_boundary_edge(h.edge()) && (w == vq || !self.is_boundary_vertex(w));
-                if !interior {
-                    continue;
-                }
-                // The end, or a vertex near the line ahead (the move checks last: they are the
-                // costly part).
-                let candidate = w == vq
-                    || (ahead
-                        && (off(pw) <= tol
-                            || (off(pw) <= mrel * self.vertex_scale(w)
-                                && self.may_move(w, foot(pw), moves))));
-                if candidate {
-                    let dir = sub(pw, self.uv(cur));
-                    let cosang = dot(dir, d) / (norm(dir) * len);
-                    let score = if w == vq { 2.0 } else { cosang };
-                    if cosang > 0.0 && best.is_none_or(|(b, _)| score > b) {
-                        best = Some((score, h));
-                    }
-                }
-            }
-            if let Some((_, h)) = best {
-                let w = self.head(h);
-                if w != vq {
-                    // On the line exactly when it can move there (else within the snap).
-                    let pw = self.uv(w);
-                    self.snap_onto(w, foot(pw), mrel, moves, tr);
-                }
-                chain.push(h.edge());
-                cur = self.head(h);
-                vertices.push(cur);
-                continue;
-            }
-            // (b) The face whose corner at `cur` the line enters. Aim from `cur` at the end:
-            // after a snap `cur` lies off the line by up to the tolerance, and near the outline
-            // the line's own direction could point off the sheet.
-            let pc = self.uv(cur);
-            let dl = sub(b0, pc);
-            let dlen = norm(dl);
-            let mut wedge: Option<(f64, crate::HalfedgeId)> = None;
-            for h in self.outgoing(cur) {
-                if self.face_of(h).is_none() {
-                    continue;
-                }
-                let pa = self.uv(self.head(h));
-                let pb = self.uv(self.origin(self.next(self.next(h))));
-                let (ua, ub) = (sub(pa, pc), sub(pb, pc));
-                let sa = cross(ua, dl) / (norm(ua) * dlen);
-                let sb = cross(dl, ub) / (norm(ub) * dlen);
-                let score = sa.min(sb);
-                if wedge.is_none_or(|(b, _)| score > b) {
-                    wedge = Some((score, h));
-                }
-            }
-            let Some((score, h)) = wedge else {
-                return Err(format!("leaves the sheet at vertex {cur}"));
+            let here = Here {
+                v: cur,
+                p: self.uv(cur),
+                s: w.line.s(self.uv(cur)),
+                tol: snap * self.vertex_scale(cur),
             };
-            if score < -1e-9 {
-                return Err(format!(
-                    "leaves the sheet near ({:.6}, {:.6})",
-                    pc[0], pc[1]
-                ));
-            }
-            let opp = self.next(h); // a -> b, opposite `cur`
-            let (va, vb) = (self.origin(opp), self.head(opp));
-            let (pa, pb) = (self.uv(va), self.uv(vb));
-            let ab = sub(pb, pa);
-            let denom = cross(dl, ab);
-            let u = if denom.abs() > 0.0 {
-                (cross(dl, sub(pc, pa)) / denom).clamp(0.0, 1.0)
-            } else {
-                0.5
+            let h = match self.edge_along_line(&here, &mut w) {
+                Some(h) => h,
+                None => self.cross_face(&here, &mut w)?,
             };
-            let elen = norm(ab);
-            let etol = snap * elen;
-            let to_a = h;
-            let to_b = self.next(opp).twin();
-            // Snapping is judged against the requested line, so that snaps cannot accumulate
-            // into a drift along a lattice direction.
-            let snappable = |m: &Mesh, hh: crate::HalfedgeId| {
-                let w = m.head(hh);
-                !m.is_boundary_edge(hh.edge())
-                    && (w == vq
-                        || (!m.is_boundary_vertex(w)
-                            && off(m.uv(w)) <= tol.max(etol)
-                            && s_of(m.uv(w)) > s_cur + 1e-9))
-            };
-            // A corner close to the line moves onto it rather than leave a sliver beside it.
-            let mut moved = None;
-            for hh in [to_a, to_b] {
-                let w = self.head(hh);
-                let pw = self.uv(w);
-                if w != vq
-                    && moved.is_none()
-                    && !self.is_boundary_edge(hh.edge())
-                    && s_of(pw) > s_cur + 1e-9
-                    && off(pw) <= mrel * self.vertex_scale(w)
-                    && self.snap_onto(w, foot(pw), mrel, moves, tr)
-                {
-                    moved = Some(hh);
-                }
-            }
-            let hn = if let Some(hh) = moved {
-                hh
-            } else if u * elen <= etol && snappable(self, to_a) {
-                to_a
-            } else if (1.0 - u) * elen <= etol && snappable(self, to_b) {
-                to_b
-            } else {
-                let e = opp.edge();
-                let t = if self.edge_vertices(e)[0] == va {
-                    u
-                } else {
-                    1.0 - u
-                };
-                match self.split_edge(e, t) {
-                    Ok((m, t2)) => {
-                        tr.extend(t2);
-                        self.halfedge_between(cur, m)
-                            .ok_or("split lost the new edge")?
-                    }
-                    // The split would make a rounding-level sliver: the line passes (nearly)
-                    // through a corner. Take that corner if it lies ahead.
-                    Err(_) => {
-                        let near = if u < 0.5 { to_a } else { to_b };
-                        let w = self.head(near);
-                        if s_of(self.uv(w)) > s_cur + 1e-9 || w == vq {
-                            near
-                        } else {
-                            let pw = self.uv(w);
-                            return Err(format!(
-                                "passes too close to the vertex at ({:.6}, {:.6}) to be cut cleanly (move it by a little more than {:.3e})",
-                                pw[0], pw[1], etol
-                            ));
-                        }
-                    }
-                }
-            };
-            if self.face_of(hn).is_none() || self.face_of(hn.twin()).is_none() {
-                return Err("runs along the edge of the sheet".into());
-            }
-            chain.push(hn.edge());
-            cur = self.head(hn);
-            vertices.push(cur);
+            chain.edges.push(h.edge());
+            cur = self.head(h);
+            chain.vertices.push(cur);
         }
         Err(format!(
             "walk from {vp} to {vq} did not arrive (internal error)"
+        ))
+    }
+
+    /// Walk step (a): an existing edge from `here` along the line, to the end or to a vertex
+    /// ahead near the line (moved onto it when it may move).
+    fn edge_along_line(&mut self, here: &Here, w: &mut Walk<'_>) -> Option<HalfedgeId> {
+        let mut best: Option<(f64, HalfedgeId)> = None;
+        for h in self.outgoing(here.v) {
+            if let Some(score) = self.along_score(here, h, w) {
+                if best.is_none_or(|(b, _)| score > b) {
+                    best = Some((score, h));
+                }
+            }
+        }
+        let (_, h) = best?;
+        let v = self.head(h);
+        if v != w.end {
+            // On the line exactly when it can move there (else within the snap).
+            let pv = self.uv(v);
+            self.snap_onto(v, w.line.foot(pv), w.mrel, w.moves, w.tr);
+        }
+        Some(h)
+    }
+
+    /// How well the interior edge `h` from `here` follows the line (2 for the end, else the
+    /// cosine of its angle to the line), when its head may join the crease.
+    fn along_score(&self, here: &Here, h: HalfedgeId, w: &mut Walk<'_>) -> Option<f64> {
+        let v = self.head(h);
+        let pv = self.uv(v);
+        let line = w.line;
+        // Strictly between here and the end (which sits at s = 1).
+        let ahead = line.s(pv) > here.s + 1e-12 && line.s(pv) < 1.0;
+        // The outline is never part of a crease, and only the end may be reached on it:
+        // snapping to an outline vertex where the line grazes the outline would leave the
+        // rest of the line running off or along the paper's edge.
+        let interior =
+            !self.is_boundary_edge(h.edge()) && (v == w.end || !self.is_boundary_vertex(v));
+        if !interior {
+            return None;
+        }
+        // The end, or a vertex near the line ahead (the move checks last: they are the costly
+        // part).
+        let candidate = v == w.end
+            || (ahead
+                && (line.off(pv) <= here.tol
+                    || (line.off(pv) <= w.mrel * self.vertex_scale(v)
+                        && self.may_move(v, line.foot(pv), w.moves))));
+        if !candidate {
+            return None;
+        }
+        let dir = sub(pv, here.p);
+        let cosang = dot(dir, line.d) / (norm(dir) * line.len);
+        let score = if v == w.end { 2.0 } else { cosang };
+        (cosang > 0.0).then_some(score)
+    }
+
+    /// Walk step (b): through the face whose corner at `here` the line enters, to a corner of
+    /// the opposite edge (moved onto the line, or within the snap) or to a new vertex split
+    /// into that edge.
+    fn cross_face(&mut self, here: &Here, w: &mut Walk<'_>) -> Result<HalfedgeId, String> {
+        let x = self.crossing(here, w)?;
+        let hn = match self.move_corner_onto_line(here, &x, w) {
+            Some(hh) => hh,
+            None if x.u * x.elen <= x.etol && self.snappable(here, x.to_a, x.etol, w) => x.to_a,
+            None if (1.0 - x.u) * x.elen <= x.etol && self.snappable(here, x.to_b, x.etol, w) => {
+                x.to_b
+            }
+            None => self.split_crossed_edge(here, &x, w)?,
+        };
+        if self.face_of(hn).is_none() || self.face_of(hn.twin()).is_none() {
+            return Err("runs along the edge of the sheet".into());
+        }
+        Ok(hn)
+    }
+
+    /// Where the line from `here` leaves the face it enters: the opposite edge and the
+    /// parameter of the crossing on it.
+    fn crossing(&self, here: &Here, w: &Walk<'_>) -> Result<Crossing, String> {
+        // Aim from `here` at the end: after a snap `here` lies off the line by up to the
+        // tolerance, and near the outline the line's own direction could point off the sheet.
+        let dl = sub(w.line.b, here.p);
+        let h = self.entered_corner(here, dl)?;
+        let opp = self.next(h); // a -> b, opposite `here`
+        let va = self.origin(opp);
+        let (pa, pb) = (self.uv(va), self.uv(self.head(opp)));
+        let ab = sub(pb, pa);
+        let denom = cross(dl, ab);
+        let u = if denom.abs() > 0.0 {
+            (cross(dl, sub(here.p, pa)) / denom).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        let elen = norm(ab);
+        Ok(Crossing {
+            opp,
+            va,
+            u,
+            elen,
+            etol: w.snap * elen,
+            to_a: h,
+            to_b: self.next(opp).twin(),
+        })
+    }
+
+    /// The outgoing halfedge at `here` whose face's corner contains the direction `dl`
+    /// (or comes closest to it, within rounding).
+    fn entered_corner(&self, here: &Here, dl: P2) -> Result<HalfedgeId, String> {
+        let dlen = norm(dl);
+        let mut wedge: Option<(f64, HalfedgeId)> = None;
+        for h in self.outgoing(here.v) {
+            if self.face_of(h).is_none() {
+                continue;
+            }
+            let pa = self.uv(self.head(h));
+            let pb = self.uv(self.origin(self.next(self.next(h))));
+            let (ua, ub) = (sub(pa, here.p), sub(pb, here.p));
+            let sa = cross(ua, dl) / (norm(ua) * dlen);
+            let sb = cross(dl, ub) / (norm(ub) * dlen);
+            let score = sa.min(sb);
+            if wedge.is_none_or(|(b, _)| score > b) {
+                wedge = Some((score, h));
+            }
+        }
+        let Some((score, h)) = wedge else {
+            return Err(format!("leaves the sheet at vertex {}", here.v));
+        };
+        if score < -1e-9 {
+            let pc = here.p;
+            return Err(format!(
+                "leaves the sheet near ({:.6}, {:.6})",
+                pc[0], pc[1]
+            ));
+        }
+        Ok(h)
+    }
+
+    /// A corner of the crossed edge that lies ahead close to the line moves onto it rather
+    /// than leave a sliver beside it; the halfedge to the first one that moved.
+    fn move_corner_onto_line(
+        &mut self,
+        here: &Here,
+        x: &Crossing,
+        w: &mut Walk<'_>,
+    ) -> Option<HalfedgeId> {
+        [x.to_a, x.to_b].into_iter().find(|&hh| {
+            let v = self.head(hh);
+            let pv = self.uv(v);
+            v != w.end
+                && !self.is_boundary_edge(hh.edge())
+                && w.line.s(pv) > here.s + 1e-9
+                && w.line.off(pv) <= w.mrel * self.vertex_scale(v)
+                && self.snap_onto(v, w.line.foot(pv), w.mrel, w.moves, w.tr)
+        })
+    }
+
+    /// Whether the head of `hh` may take the crossing's place: the end, or an interior vertex
+    /// ahead within the snap of the requested line. Snapping is judged against the requested
+    /// line, so that snaps cannot accumulate into a drift along a lattice direction.
+    fn snappable(&self, here: &Here, hh: HalfedgeId, etol: f64, w: &Walk<'_>) -> bool {
+        let v = self.head(hh);
+        !self.is_boundary_edge(hh.edge())
+            && (v == w.end
+                || (!self.is_boundary_vertex(v)
+                    && w.line.off(self.uv(v)) <= here.tol.max(etol)
+                    && w.line.s(self.uv(v)) > here.s + 1e-9))
+    }
+
+    /// Splits the crossed edge at the crossing; the halfedge from `here` to the new vertex.
+    /// When the split would make a rounding-level sliver the line passes (nearly) through a
+    /// corner, and that corner is taken if it lies ahead.
+    fn split_crossed_edge(
+        &mut self,
+        here: &Here,
+        x: &Crossing,
+        w: &mut Walk<'_>,
+    ) -> Result<HalfedgeId, String> {
+        let e = x.opp.edge();
+        let t = if self.edge_vertices(e)[0] == x.va {
+            x.u
+        } else {
+            1.0 - x.u
+        };
+        if let Ok((m, t2)) = self.split_edge(e, t) {
+            w.tr.extend(t2);
+            return Ok(self
+                .halfedge_between(here.v, m)
+                .ok_or("split lost the new edge")?);
+        }
+        let near = if x.u < 0.5 { x.to_a } else { x.to_b };
+        let v = self.head(near);
+        if w.line.s(self.uv(v)) > here.s + 1e-9 || v == w.end {
+            return Ok(near);
+        }
+        let pv = self.uv(v);
+        Err(format!(
+            "passes too close to the vertex at ({:.6}, {:.6}) to be cut cleanly (move it by a little more than {:.3e})",
+            pv[0], pv[1], x.etol
         ))
     }
 
@@ -542,4 +620,86 @@ fn zero_length(p: P2, q: P2, tol: f64) -> MeshError {
         y1: q[1],
         tol,
     }
+}
+
+/// The crease a walk made: its edges in order, and the vertices along it (one more).
+struct Chain {
+    edges: Vec<EdgeId>,
+    vertices: Vec<VertexId>,
+}
+
+/// The straight line of a walk, from `a` (s = 0) to `b` (s = 1).
+#[derive(Copy, Clone)]
+struct Line {
+    a: P2,
+    b: P2,
+    /// `b - a`.
+    d: P2,
+    /// The length of `d`.
+    len: f64,
+}
+
+impl Line {
+    fn new(a: P2, b: P2) -> Line {
+        let d = sub(b, a);
+        Line {
+            a,
+            b,
+            d,
+            len: norm(d),
+        }
+    }
+
+    /// The parameter of the foot of `x` on the line.
+    fn s(&self, x: P2) -> f64 {
+        dot(sub(x, self.a), self.d) / (self.len * self.len)
+    }
+
+    /// The distance of `x` from the line.
+    fn off(&self, x: P2) -> f64 {
+        (cross(self.d, sub(x, self.a)) / self.len).abs()
+    }
+
+    /// The foot of `x` on the line, kept strictly inside the segment.
+    fn foot(&self, x: P2) -> P2 {
+        lerp(self.a, self.b, self.s(x).clamp(1e-9, 1.0 - 1e-9))
+    }
+}
+
+/// What a walk knows throughout: the line, its end vertex, the tolerances, the move filter
+/// and the record of mutations.
+struct Walk<'a> {
+    line: Line,
+    end: VertexId,
+    snap: f64,
+    mrel: f64,
+    moves: &'a mut dyn MoveFilter,
+    tr: &'a mut Transfer,
+}
+
+/// The vertex a walk has reached: where it is, its parameter on the line and its snap
+/// tolerance.
+struct Here {
+    v: VertexId,
+    p: P2,
+    s: f64,
+    tol: f64,
+}
+
+/// The edge opposite the walk's vertex in the face it enters, and where the line crosses it.
+struct Crossing {
+    /// The crossed edge, from corner a to corner b.
+    opp: HalfedgeId,
+    /// Corner a.
+    va: VertexId,
+    /// The crossing's parameter from a to b.
+    u: f64,
+    /// The crossed edge's length.
+    elen: f64,
+    /// The snap distance along the crossed edge.
+    etol: f64,
+    /// From the walk's vertex to corner a.
+    to_a: HalfedgeId,
+    /// From the walk's vertex to corner b.
+    to_b: HalfedgeId,
 }
