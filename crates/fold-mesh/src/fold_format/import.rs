@@ -3,7 +3,7 @@
 use std::collections::HashMap;
 
 use crate::geom::{polygon_area, P2};
-use crate::{ear_clip, Assignment, Crease, EdgeKind, FaceId, FoldId, Mesh, VertexId};
+use crate::{ear_clip, Assignment, Crease, EdgeId, EdgeKind, FaceId, FoldId, Mesh, VertexId};
 
 use super::check;
 use super::error::FoldError;
@@ -12,26 +12,54 @@ use super::parse::{Letter, Raw, SfKind};
 use super::plane::PlaneMap;
 use super::{FoldPattern, ImportOptions};
 
+/// Builds the sheet mesh of a parsed FOLD file: material coordinates, geometric checks,
+/// faces (given or traced), their triangulation, then the kind of every edge.
 pub(crate) fn build(mut raw: Raw, opts: &ImportOptions) -> Result<FoldPattern, FoldError> {
+    let tol_rel = relative_tolerance(opts)?;
+    let (plane, uv) = material_coords(&raw, opts.scale, tol_rel)?;
+    let tol = check_geometry(&raw, &uv, tol_rel)?;
+    let faces = Faces::new(&mut raw, &uv)?;
+    let tris = triangulate(&faces, &uv, tol)?;
+    faces.check_all_vertices_used(uv.len())?;
+    let mut mesh = sheet(uv, &tris, &faces)?;
+    connected(&mesh, &tris.face_map, &|fi| faces.name(fi))?;
+    let edge_map = set_edge_kinds(&mut mesh, &raw, faces.traced)?;
+    check_outline_listed(&mesh, &edge_map)?;
+    mesh.validate()
+        .map_err(|msg| FoldError::Pattern(format!("the imported sheet is invalid: {msg}")))?;
+    Ok(FoldPattern {
+        mesh,
+        edge_map,
+        face_map: tris.face_map,
+        faces_traced: faces.traced,
+        plane,
+        meta: raw.meta,
+        extra: raw.extra,
+    })
+}
+
+/// The geometric tolerance relative to the pattern's size (non-finite counts as 0), after
+/// checking the scale.
+fn relative_tolerance(opts: &ImportOptions) -> Result<f64, FoldError> {
     if !(opts.scale.is_finite() && opts.scale > 0.0) {
         return Err(FoldError::Pattern(format!(
             "import scale {} must be positive and finite",
             opts.scale
         )));
     }
-    let tol_rel = if opts.tolerance_rel.is_finite() {
+    Ok(if opts.tolerance_rel.is_finite() {
         opts.tolerance_rel.max(0.0)
     } else {
         0.0
-    };
-    let ne = raw.edges.len();
-    let nv = raw.coords.len();
+    })
+}
 
-    // 2D material coordinates.
+/// The plane of the pattern and the 2D material coordinates of its vertices in it.
+fn material_coords(raw: &Raw, scale: f64, tol_rel: f64) -> Result<(PlaneMap, Vec<P2>), FoldError> {
     let plane = if raw.dim == 2 {
-        PlaneMap::identity_2d(opts.scale)
+        PlaneMap::identity_2d(scale)
     } else {
-        PlaneMap::fit(&raw.coords, raw.faces.as_deref(), tol_rel, opts.scale)?
+        PlaneMap::fit(&raw.coords, raw.faces.as_deref(), tol_rel, scale)?
     };
     let uv: Vec<P2> = raw.coords.iter().map(|&p| plane.to_uv(p)).collect();
     if let Some(i) = uv
@@ -43,100 +71,159 @@ pub(crate) fn build(mut raw: Raw, opts: &ImportOptions) -> Result<FoldPattern, F
             why: "is too large to handle".into(),
         });
     }
+    Ok((plane, uv))
+}
 
-    // Geometry of the pattern.
-    let tol = check::tolerance(&uv, tol_rel);
-    check::coincident_vertices(&uv, tol)?;
+/// Checks that no two vertices coincide, no edge is listed twice and no two edges cross;
+/// the absolute tolerance used.
+fn check_geometry(raw: &Raw, uv: &[P2], tol_rel: f64) -> Result<f64, FoldError> {
+    let tol = check::tolerance(uv, tol_rel);
+    check::coincident_vertices(uv, tol)?;
     check::duplicate_edges(&raw.edges)?;
-    check::intersections(&uv, &raw.edges, tol)?;
+    check::intersections(uv, &raw.edges, tol)?;
+    Ok(tol)
+}
 
-    // Faces: given, or traced from the edges.
-    let is_outline: Vec<bool> = match &raw.assignment {
-        Some(a) => a
-            .iter()
-            .map(|l| matches!(l, Letter::B | Letter::C))
-            .collect(),
-        None => vec![false; ne],
-    };
-    let traced = raw.faces.is_none();
-    let polys = match raw.faces.take() {
-        Some(f) => f,
-        None => faces::trace(&uv, &raw.edges, &is_outline)?,
-    };
-    let face_name = |fi: usize| {
-        if traced {
+/// The pattern's polygonal faces: given in `faces_vertices`, or traced from the edges.
+struct Faces {
+    polys: Vec<Vec<usize>>,
+    traced: bool,
+}
+
+impl Faces {
+    /// Takes the file's faces, or traces them from the edges when it has none.
+    fn new(raw: &mut Raw, uv: &[P2]) -> Result<Faces, FoldError> {
+        let is_outline: Vec<bool> = match &raw.assignment {
+            Some(a) => a
+                .iter()
+                .map(|l| matches!(l, Letter::B | Letter::C))
+                .collect(),
+            None => vec![false; raw.edges.len()],
+        };
+        Ok(match raw.faces.take() {
+            Some(polys) => Faces {
+                polys,
+                traced: false,
+            },
+            None => Faces {
+                polys: faces::trace(uv, &raw.edges, &is_outline)?,
+                traced: true,
+            },
+        })
+    }
+
+    /// Face `fi` as messages name it.
+    fn name(&self, fi: usize) -> String {
+        if self.traced {
             format!(
                 "the face traced from the edges through vertices {:?}",
-                polys[fi]
+                self.polys[fi]
             )
         } else {
             format!("faces_vertices[{fi}]")
         }
-    };
-    let mut used = vec![false; nv];
-    let mut sides: HashMap<(usize, usize), usize> = HashMap::new();
-    let mut tris: Vec<[u32; 3]> = Vec::new();
-    let mut face_map: Vec<usize> = Vec::new();
-    for (fi, poly) in polys.iter().enumerate() {
-        if !traced {
-            check::simple_polygon(&uv, poly, tol).map_err(|why| FoldError::Face {
-                at: face_name(fi),
-                why,
-            })?;
+    }
+
+    /// Every one of the `nv` vertices must be a corner of some face.
+    fn check_all_vertices_used(&self, nv: usize) -> Result<(), FoldError> {
+        let mut used = vec![false; nv];
+        for &v in self.polys.iter().flatten() {
+            used[v] = true;
         }
-        let pts: Vec<P2> = poly.iter().map(|&v| uv[v]).collect();
-        let ccw = polygon_area(&pts) > 0.0;
-        let n = poly.len();
-        for k in 0..n {
-            used[poly[k]] = true;
-            let (a, b) = (poly[k], poly[(k + 1) % n]);
-            let side = if ccw { (a, b) } else { (b, a) };
-            if let Some(other) = sides.insert(side, fi) {
-                return Err(FoldError::Face {
-                    at: face_name(fi),
-                    why: format!(
-                        "it overlaps {}: both lie on the same side of their common side {}–{}",
-                        face_name(other),
-                        side.0,
-                        side.1
-                    ),
-                });
-            }
+        match used.iter().position(|&u| !u) {
+            Some(v) => Err(FoldError::Pattern(format!(
+                "vertex {v} is not used by any face{}",
+                if self.traced {
+                    " (it only touches edges that bound no face)"
+                } else {
+                    " of faces_vertices"
+                }
+            ))),
+            None => Ok(()),
         }
-        let idx: Vec<u32> = poly.iter().map(|&v| v as u32).collect();
-        let t = ear_clip(&uv, &idx).map_err(|why| FoldError::Face {
-            at: face_name(fi),
+    }
+}
+
+/// The faces cut into triangles; `face_map[t]` is the face triangle `t` came from.
+struct Triangulation {
+    tris: Vec<[u32; 3]>,
+    face_map: Vec<usize>,
+}
+
+/// Checks each face (simple when given, not overlapping another) and ear-clips it.
+fn triangulate(faces: &Faces, uv: &[P2], tol: f64) -> Result<Triangulation, FoldError> {
+    let face_err = |fi: usize| {
+        move |why| FoldError::Face {
+            at: faces.name(fi),
             why,
-        })?;
-        face_map.extend(std::iter::repeat_n(fi, t.len()));
-        tris.extend(t);
+        }
+    };
+    let mut sides: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut out = Triangulation {
+        tris: Vec::new(),
+        face_map: Vec::new(),
+    };
+    for (fi, poly) in faces.polys.iter().enumerate() {
+        if !faces.traced {
+            check::simple_polygon(uv, poly, tol).map_err(face_err(fi))?;
+        }
+        claim_sides(&mut sides, faces, fi, uv)?;
+        let idx: Vec<u32> = poly.iter().map(|&v| v as u32).collect();
+        let t = ear_clip(uv, &idx).map_err(face_err(fi))?;
+        out.face_map.extend(std::iter::repeat_n(fi, t.len()));
+        out.tris.extend(t);
     }
-    if let Some(v) = used.iter().position(|&u| !u) {
-        return Err(FoldError::Pattern(format!(
-            "vertex {v} is not used by any face{}",
-            if traced {
-                " (it only touches edges that bound no face)"
-            } else {
-                " of faces_vertices"
-            }
-        )));
+    Ok(out)
+}
+
+/// Records the sides of face `fi`, each directed counter-clockwise around it; a side that
+/// another face already has in the same direction means the two overlap.
+fn claim_sides(
+    sides: &mut HashMap<(usize, usize), usize>,
+    faces: &Faces,
+    fi: usize,
+    uv: &[P2],
+) -> Result<(), FoldError> {
+    let poly = &faces.polys[fi];
+    let pts: Vec<P2> = poly.iter().map(|&v| uv[v]).collect();
+    let ccw = polygon_area(&pts) > 0.0;
+    let n = poly.len();
+    for k in 0..n {
+        let (a, b) = (poly[k], poly[(k + 1) % n]);
+        let side = if ccw { (a, b) } else { (b, a) };
+        if let Some(other) = sides.insert(side, fi) {
+            return Err(FoldError::Face {
+                at: faces.name(fi),
+                why: format!(
+                    "it overlaps {}: both lie on the same side of their common side {}–{}",
+                    faces.name(other),
+                    side.0,
+                    side.1
+                ),
+            });
+        }
     }
-    if nv > u32::MAX as usize / 2 || tris.len() > u32::MAX as usize / 4 {
+    Ok(())
+}
+
+/// The triangle mesh of the sheet.
+fn sheet(uv: Vec<P2>, tris: &Triangulation, faces: &Faces) -> Result<Mesh, FoldError> {
+    if uv.len() > u32::MAX as usize / 2 || tris.tris.len() > u32::MAX as usize / 4 {
         return Err(FoldError::Pattern("the pattern is too large".into()));
     }
-    let mut mesh = Mesh::from_triangles(uv, &tris).map_err(|e| FoldError::Mesh {
+    Mesh::from_triangles(uv, &tris.tris).map_err(|e| FoldError::Mesh {
         context: format!(
             "the faces do not form one sheet ({} triangles from {} faces)",
-            tris.len(),
-            polys.len()
+            tris.tris.len(),
+            faces.polys.len()
         ),
         source: e,
-    })?;
-    connected(&mesh, &face_map, &face_name)?;
+    })
+}
 
-    // Edge kinds.
-    let mut covered = vec![false; mesh.n_edges()];
-    let mut edge_map = Vec::with_capacity(ne);
+/// Finds the mesh edge of every FOLD edge and gives it its kind; the FOLD-to-mesh edge map.
+fn set_edge_kinds(mesh: &mut Mesh, raw: &Raw, traced: bool) -> Result<Vec<Vec<EdgeId>>, FoldError> {
+    let mut edge_map = Vec::with_capacity(raw.edges.len());
     for (i, &[u, v]) in raw.edges.iter().enumerate() {
         let h = mesh
             .halfedge_between(VertexId(u as u32), VertexId(v as u32))
@@ -147,64 +234,89 @@ pub(crate) fn build(mut raw: Raw, opts: &ImportOptions) -> Result<FoldPattern, F
                 ))
             })?;
         let e = h.edge();
-        covered[e.idx()] = true;
         edge_map.push(vec![e]);
         let boundary = mesh.is_boundary_edge(e);
-        let angle = raw.angles[i];
-        let letter = match &raw.assignment {
-            Some(a) => a[i],
-            None if boundary => Letter::B,
-            None => match angle {
-                Some(x) if x > 0.0 => Letter::V,
-                Some(x) if x < 0.0 => Letter::M,
-                Some(_) => Letter::F,
-                None => Letter::U,
-            },
-        };
+        let letter = edge_letter(raw, i, boundary);
         let place = format!("edges_vertices[{i}] (vertices {u}–{v})");
-        let sf = raw.sf_kind.as_ref().and_then(|k| k[i]);
-        let kind = match letter {
-            Letter::B | Letter::C => {
-                if !boundary {
-                    return Err(FoldError::Pattern(if letter == Letter::B {
-                        format!("{place} is assigned B (boundary) but has faces on both sides")
-                    } else {
-                        format!("{place} is a cut (C) through the inside of the sheet: cuts are not supported (only cuts along the sheet's outline, which are plain boundary)")
-                    }));
-                }
-                if matches!(sf, Some(SfKind::Plain | SfKind::Crease)) {
-                    return Err(kind_conflict(i, letter));
-                }
-                EdgeKind::Boundary
-            }
-            _ if boundary => {
-                let l = letter.as_str();
-                let why = format!("lies on the sheet's outline but is assigned {l}");
-                return Err(FoldError::Pattern(format!(
-                    "{place} {why}; outline edges must be B"
-                )));
-            }
-            Letter::J => {
-                if matches!(sf, Some(SfKind::Crease | SfKind::Boundary)) {
-                    return Err(kind_conflict(i, letter));
-                }
-                EdgeKind::Plain
-            }
-            Letter::M | Letter::V | Letter::F | Letter::U => match sf {
-                Some(SfKind::Boundary) => return Err(kind_conflict(i, letter)),
-                Some(SfKind::Plain) if matches!(letter, Letter::M | Letter::V) => {
-                    return Err(kind_conflict(i, letter))
-                }
-                Some(SfKind::Plain) => EdgeKind::Plain,
-                _ => EdgeKind::Crease(crease(&raw, i, letter, angle)?),
-            },
-        };
+        let kind = edge_kind(raw, i, letter, boundary, &place)?;
         if let EdgeKind::Crease(_) = kind {
             mesh.set_edge_kind(e, kind).map_err(|err| FoldError::Mesh {
                 context: place,
                 source: err,
             })?;
         }
+    }
+    Ok(edge_map)
+}
+
+/// The assignment of FOLD edge `i`: from the file, else B on the outline, else from the sign
+/// of its angle (U without one).
+fn edge_letter(raw: &Raw, i: usize, boundary: bool) -> Letter {
+    match &raw.assignment {
+        Some(a) => a[i],
+        None if boundary => Letter::B,
+        None => match raw.angles[i] {
+            Some(x) if x > 0.0 => Letter::V,
+            Some(x) if x < 0.0 => Letter::M,
+            Some(_) => Letter::F,
+            None => Letter::U,
+        },
+    }
+}
+
+/// The mesh kind of FOLD edge `i` (named `place` in messages), checked against where it lies
+/// and against `shellfold:edges_kind`.
+fn edge_kind(
+    raw: &Raw,
+    i: usize,
+    letter: Letter,
+    boundary: bool,
+    place: &str,
+) -> Result<EdgeKind, FoldError> {
+    let sf = raw.sf_kind.as_ref().and_then(|k| k[i]);
+    Ok(match letter {
+        Letter::B | Letter::C => {
+            if !boundary {
+                return Err(FoldError::Pattern(if letter == Letter::B {
+                    format!("{place} is assigned B (boundary) but has faces on both sides")
+                } else {
+                    format!("{place} is a cut (C) through the inside of the sheet: cuts are not supported (only cuts along the sheet's outline, which are plain boundary)")
+                }));
+            }
+            if matches!(sf, Some(SfKind::Plain | SfKind::Crease)) {
+                return Err(kind_conflict(i, letter));
+            }
+            EdgeKind::Boundary
+        }
+        _ if boundary => {
+            let l = letter.as_str();
+            let why = format!("lies on the sheet's outline but is assigned {l}");
+            return Err(FoldError::Pattern(format!(
+                "{place} {why}; outline edges must be B"
+            )));
+        }
+        Letter::J => {
+            if matches!(sf, Some(SfKind::Crease | SfKind::Boundary)) {
+                return Err(kind_conflict(i, letter));
+            }
+            EdgeKind::Plain
+        }
+        Letter::M | Letter::V | Letter::F | Letter::U => match sf {
+            Some(SfKind::Boundary) => return Err(kind_conflict(i, letter)),
+            Some(SfKind::Plain) if matches!(letter, Letter::M | Letter::V) => {
+                return Err(kind_conflict(i, letter))
+            }
+            Some(SfKind::Plain) => EdgeKind::Plain,
+            _ => EdgeKind::Crease(crease(raw, i, letter, raw.angles[i])?),
+        },
+    })
+}
+
+/// Every outline edge of the mesh must be one of the file's edges.
+fn check_outline_listed(mesh: &Mesh, edge_map: &[Vec<EdgeId>]) -> Result<(), FoldError> {
+    let mut covered = vec![false; mesh.n_edges()];
+    for &e in edge_map.iter().flatten() {
+        covered[e.idx()] = true;
     }
     for e in mesh.edges() {
         if mesh.is_boundary_edge(e) && !covered[e.idx()] {
@@ -215,17 +327,7 @@ pub(crate) fn build(mut raw: Raw, opts: &ImportOptions) -> Result<FoldPattern, F
             )));
         }
     }
-    mesh.validate()
-        .map_err(|msg| FoldError::Pattern(format!("the imported sheet is invalid: {msg}")))?;
-    Ok(FoldPattern {
-        mesh,
-        edge_map,
-        face_map,
-        faces_traced: traced,
-        plane,
-        meta: raw.meta,
-        extra: raw.extra,
-    })
+    Ok(())
 }
 
 fn kind_conflict(i: usize, letter: Letter) -> FoldError {
