@@ -14,9 +14,11 @@
 //! - [`Mesh::validate`] checks every invariant; tests run it after each operation.
 //! - [`Mesh::hinges`]: the interior edges with their faces, for the bending energy.
 //! - [`fold_format`]: FOLD 1.x import and export.
+//! - [`fuzz`]: fold sequences decoded from bytes, with the invariants checked, for fuzzing.
 
 mod error;
 pub mod fold_format;
+pub mod fuzz;
 mod geom;
 mod handles;
 mod hinge;

@@ -1,6 +1,7 @@
 //! fold-mesh's integration tests, in one binary: FOLD import and export, the primitives, and
-//! the random insertion properties.
+//! the random insertion properties, and the fuzz target's body on random and corpus inputs.
 
 mod fold_format;
+mod fuzz_inputs;
 mod insert_props;
 mod primitives;
