@@ -16,6 +16,8 @@
 //! - [`fold_format`]: FOLD 1.x import and export.
 //! - [`fuzz`]: fold sequences decoded from bytes, with the invariants checked, for fuzzing.
 
+#![warn(missing_docs)]
+
 mod error;
 pub mod fold_format;
 pub mod fuzz;
