@@ -535,8 +535,8 @@ fn check_cargo(ws: &Workspace, args: &[&str], counts: &mut Counts, say: &mut imp
         None => (rest, &rest[rest.len()..]),
     };
     if sub == "fuzz" {
-        if let [action, target, ..] = opts {
-            if *action == "run" {
+        if let ["run", run_args @ ..] = opts {
+            if let Some(target) = fuzz_target(run_args) {
                 match &ws.fuzz {
                     Some(f) if f.has_bin(target) => {}
                     _ => say(format!("`cargo fuzz run {target}`: no such fuzz target")),
@@ -690,6 +690,20 @@ fn the_subcommands_come_from_the_command_enum() {
     assert_eq!(subs, ["fold-all", "x"]);
 }
 
+/// The target of `cargo fuzz run`: its first argument that is neither an option nor the
+/// value of `--fuzz-dir`.
+fn fuzz_target<'a>(run_args: &[&'a str]) -> Option<&'a str> {
+    let mut args = run_args.iter();
+    while let Some(&a) = args.next() {
+        if a == "--fuzz-dir" {
+            args.next();
+        } else if !a.starts_with('-') {
+            return Some(a);
+        }
+    }
+    None
+}
+
 #[test]
 fn documented_commands_that_exist_pass() {
     let text = "```sh\n\
@@ -697,6 +711,7 @@ fn documented_commands_that_exist_pass() {
         cargo bench -p fold-mesh --bench insert_fold -- quick\n\
         cargo run --release -p shellfold-cli -- run assets/dog.toml --out out/\n\
         cd fuzz && cargo +nightly fuzz run insert_segment\n\
+        cargo +nightly fuzz run --fuzz-dir fuzz insert_segment crates/fold-mesh\n\
         shellfold check assets/dog.toml   # writes out/dog.mcap, nothing in `shellfold x`\n\
         scripts/fold assets/ -- --fold-percent 80\n\
         ```\n\
