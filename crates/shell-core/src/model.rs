@@ -461,14 +461,11 @@ impl ShellModel {
             };
             let at_barrier = Self::check_energy(e, nh, element())?;
             out.stretch += e;
-            if eval == Eval::Energy {
-                sink.add(v, e, &ZEROS[..9], None);
-                continue;
-            }
-            if !at_barrier {
-                check_derivs(g9.as_slice(), hessian.then(|| h9.as_slice()), element)?;
-            }
-            sink.add(v, e, g9.as_slice(), hessian.then(|| h9.as_slice()));
+            let derivs = Derivatives {
+                grad: g9.as_slice(),
+                hess: hessian.then(|| h9.as_slice()),
+            };
+            derivs.emit(sink, v, e, eval, at_barrier, element)?;
         }
         Ok(())
     }
@@ -501,16 +498,11 @@ impl ShellModel {
             } else {
                 out.bend += e;
             }
-            if eval == Eval::Energy {
-                sink.add(v, e, &ZEROS[..12], None);
-                continue;
-            }
-            if !at_barrier {
-                check_derivs(g12.as_slice(), hessian.then(|| h12.as_slice()), || {
-                    self.hinge_element(i)
-                })?;
-            }
-            sink.add(v, e, g12.as_slice(), hessian.then(|| h12.as_slice()));
+            let derivs = Derivatives {
+                grad: g12.as_slice(),
+                hess: hessian.then(|| h12.as_slice()),
+            };
+            derivs.emit(sink, v, e, eval, at_barrier, || self.hinge_element(i))?;
         }
         Ok(())
     }
@@ -612,6 +604,37 @@ impl ShellModel {
         for (p, a) in self.hinge_params.iter_mut().zip(angles) {
             p.set_branch(a);
         }
+    }
+}
+
+/// An element's gradient and (when asked for) Hessian, as its kernel left them.
+struct Derivatives<'a> {
+    grad: &'a [f64],
+    hess: Option<&'a [f64]>,
+}
+
+impl Derivatives<'_> {
+    /// Hands the element to the sink: zero gradients under [`Eval::Energy`] (the kernel
+    /// computed none), else its derivatives once they are checked finite (at a barrier they
+    /// are zero by convention).
+    fn emit(
+        &self,
+        sink: &mut impl ElementSink,
+        verts: &[usize],
+        energy: f64,
+        eval: Eval,
+        at_barrier: bool,
+        element: impl Fn() -> Element,
+    ) -> Result<(), CoreError> {
+        if eval == Eval::Energy {
+            sink.add(verts, energy, &ZEROS[..self.grad.len()], None);
+            return Ok(());
+        }
+        if !at_barrier {
+            check_derivs(self.grad, self.hess, element)?;
+        }
+        sink.add(verts, energy, self.grad, self.hess);
+        Ok(())
     }
 }
 
