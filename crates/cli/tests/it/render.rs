@@ -5,7 +5,7 @@
 //! regenerate them with
 //!
 //! ```sh
-//! SHELLFOLD_BLESS=1 cargo test -p shellfold-cli --test render
+//! SHELLFOLD_BLESS=1 cargo test -p shellfold-cli --test it render::
 //! ```
 //!
 //! and look at the new PNGs before committing them. Every rendered image of this suite is
@@ -490,7 +490,7 @@ fn check_reference(name: &str, img: &RgbaImage) {
     let want = image::open(&path)
         .unwrap_or_else(|e| {
             panic!(
-                "{}: {e} (regenerate with SHELLFOLD_BLESS=1 cargo test -p shellfold-cli --test render)",
+                "{}: {e} (regenerate with SHELLFOLD_BLESS=1 cargo test -p shellfold-cli --test it render::)",
                 path.display()
             )
         })
