@@ -12,6 +12,7 @@ pub mod interrupt;
 pub mod picture;
 pub mod record;
 pub mod render;
+pub mod view;
 
 use std::ffi::OsString;
 use std::io::Write;

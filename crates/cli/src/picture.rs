@@ -6,7 +6,7 @@
 use fold_mesh::{EdgeKind, Mesh};
 use shell_core::Simulation;
 
-use crate::render::{Camera, Diagram, DiagramLine, Line, LineKind, Projection, Scene};
+use crate::render::{Diagram, DiagramLine, Line, LineKind, Scene};
 
 /// The letter of an edge kind, as recorded in `/sim/topology`.
 pub fn kind_letter(k: EdgeKind) -> char {
@@ -147,33 +147,5 @@ impl FlatPattern {
             lines: &self.lines,
             outline: &self.outline,
         }
-    }
-}
-
-/// The camera a script's `[view]` asks for (defaults where it is silent).
-pub fn camera_of(view: &shell_core::script::ViewSpec) -> Camera {
-    let d = Camera::default();
-    Camera {
-        direction: view.direction.unwrap_or(d.direction),
-        up: view.up.unwrap_or(d.up),
-        projection: if view.orthographic {
-            Projection::Orthographic
-        } else {
-            d.projection
-        },
-        width: view.size.map_or(d.width, |s| s[0]),
-        height: view.size.map_or(d.height, |s| s[1]),
-        ..d
-    }
-}
-
-/// The style a script's `[view]` asks for.
-pub fn style_of(view: &shell_core::script::ViewSpec) -> crate::render::Style {
-    let d = crate::render::Style::default();
-    crate::render::Style {
-        front: view.front.map_or(d.front, |c| c.0),
-        back: view.back.map_or(d.back, |c| c.0),
-        creases: view.creases,
-        ..d
     }
 }

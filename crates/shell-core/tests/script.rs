@@ -136,3 +136,31 @@ fn script_errors_name_file_line_and_step() {
     .to_string();
     assert!(e.starts_with("s.json:2:"), "{e}");
 }
+
+#[test]
+fn the_view_section_is_kept_as_written_in_toml_and_json() {
+    let toml_text = "[paper]\nwidth = 0.1\nheight = 0.1\nmesh = \"minimal\"\n\n[view]\nfront = \"#2060c0\"\nsize = [200, 120]\nwhatever = true\n";
+    let script = parse_script(toml_text, "v.toml").unwrap();
+    assert_eq!(script.view["front"], "#2060c0");
+    assert_eq!(script.view["size"], serde_json::json!([200, 120]));
+    assert_eq!(script.view["whatever"], true);
+    let json = serde_json::to_string(&script).unwrap();
+    assert!(json.contains("\"view\""), "{json}");
+    assert_eq!(parse_script(&json, "v.json").unwrap(), script);
+    // No [view]: an empty table, left out when written.
+    let bare = parse_script(
+        "[paper]\nwidth = 0.1\nheight = 0.1\nmesh = \"minimal\"\n",
+        "b.toml",
+    )
+    .unwrap();
+    assert!(bare.view.is_empty());
+    assert!(!serde_json::to_string(&bare).unwrap().contains("view"));
+    // A view that is not a table is a syntax error of the script.
+    let e = parse_script(
+        "{\"paper\": {\"width\": 0.1, \"height\": 0.1}, \"view\": 3}",
+        "n.json",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.starts_with("n.json:1:"), "{e}");
+}

@@ -5,11 +5,11 @@
 use std::path::{Path, PathBuf};
 
 use image::RgbaImage;
-use shell_core::script::ViewSpec;
 use shell_core::Simulation;
 
-use crate::picture::{camera_of, style_of, Frame};
+use crate::picture::Frame;
 use crate::render::{save_png, write_animation, Camera, Renderer, Style};
+use crate::view::ViewSpec;
 
 /// Which images a run writes.
 #[derive(Copy, Clone, Debug)]
@@ -82,8 +82,8 @@ impl Imager {
             opts,
             renderer,
             error,
-            style: style_of(view),
-            camera: camera_of(view),
+            style: view.style(),
+            camera: view.camera(),
             out: out.to_path_buf(),
             stem: stem.to_string(),
             still_times,

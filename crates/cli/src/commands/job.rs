@@ -149,6 +149,7 @@ pub(crate) fn run_job(
         name,
         text,
         script,
+        view,
         mut sim,
     } = loaded;
     let stem = stem_of(input);
@@ -171,7 +172,7 @@ pub(crate) fn run_job(
     };
     keep(rec.topology(&sim, 0));
     keep(rec.frame(&sim, None));
-    let mut imager = Imager::new(opts.images, &script.view, &opts.out, &stem, planned);
+    let mut imager = Imager::new(opts.images, &view, &opts.out, &stem, planned);
     imager.observe(&sim);
     let period = 1.0 / opts.fps;
     let mut next_frame = period;

@@ -15,6 +15,7 @@ use std::path::Path;
 use shell_core::script::{build, cut_all_folds, parse_script, pattern_script, PatternRun, Script};
 use shell_core::Simulation;
 
+use crate::view::{read_view, ViewSpec};
 use crate::CliError;
 
 /// A script read from a file, checked and built.
@@ -25,6 +26,8 @@ pub(crate) struct Loaded {
     pub text: String,
     /// The parsed script.
     pub script: Script,
+    /// Its `[view]`, read and checked.
+    pub view: ViewSpec,
     /// The flat sheet it describes.
     pub sim: Simulation,
 }
@@ -63,15 +66,19 @@ pub(crate) fn load_input(path: &Path, pattern: Option<&PatternRun>) -> Result<Lo
             name,
             text,
             script,
+            view: ViewSpec::default(),
             sim,
         });
     }
     let script = parse_script(&text, &name).map_err(|e| CliError::bad_input(e.to_string()))?;
+    let json = name.to_ascii_lowercase().ends_with(".json");
+    let view = read_view(&script.view, &text, &name, json).map_err(CliError::bad_input)?;
     let sim = build(&script).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
     Ok(Loaded {
         name,
         text,
         script,
+        view,
         sim,
     })
 }

@@ -7,11 +7,12 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use prost::Message as _;
-use shell_core::script::{parse_script, ViewSpec};
+use shell_core::script::parse_script;
 
-use crate::picture::{camera_of, style_of, Frame};
+use crate::picture::Frame;
 use crate::record::messages::{State, Topology};
 use crate::render::{save_png, Renderer};
+use crate::view::{read_view, ViewSpec};
 use crate::{CliError, EXIT_NO_IMAGES};
 
 /// Arguments of `render`.
@@ -35,6 +36,26 @@ struct Picked {
     view: ViewSpec,
 }
 
+/// The look a recording's script asks for. A FOLD input records the pattern, not a
+/// script: the default look then.
+///
+/// # Errors
+/// A recorded script whose `[view]` is bad, naming the recording.
+fn recorded_view(text: &str, recording: &str) -> Result<ViewSpec, String> {
+    // A JSON script is an object; TOML cannot start with a brace.
+    let json = text.trim_start().starts_with('{');
+    let file = format!("{recording} (recorded script)");
+    let parse_as = if json {
+        "<recorded script>.json"
+    } else {
+        "<recorded script>"
+    };
+    match parse_script(text, parse_as) {
+        Ok(script) => read_view(&script.view, text, &file, json),
+        Err(_) => Ok(ViewSpec::default()),
+    }
+}
+
 fn pick(path: &Path, at: f64) -> Result<Picked, String> {
     let name = path.display();
     let bytes = std::fs::read(path).map_err(|e| format!("{name}: {e}"))?;
@@ -42,10 +63,7 @@ fn pick(path: &Path, at: f64) -> Result<Picked, String> {
     for r in mcap::read::LinearReader::new(&bytes).map_err(|e| format!("{name}: {e}"))? {
         if let Ok(mcap::records::Record::Metadata(m)) = r {
             if let Some(s) = m.metadata.get("script") {
-                // A FOLD input records the pattern, not a script: the default look then.
-                if let Ok(script) = parse_script(s, "<recorded script>") {
-                    view = script.view;
-                }
+                view = recorded_view(s, &name.to_string())?;
             }
         }
     }
@@ -127,7 +145,7 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
     };
     let mut r = Renderer::new().map_err(failed)?;
     let img = r
-        .render(&frame.scene(), &style_of(&p.view), &camera_of(&p.view))
+        .render(&frame.scene(), &p.view.style(), &p.view.camera())
         .map_err(failed)?;
     save_png(&img, &args.out).map_err(failed)?;
     writeln!(

@@ -15,6 +15,6 @@ pub use parse::{parse_script, resolve, ScriptError};
 pub use pattern::{pattern_script, PatternRun};
 pub use types::{
     default_edge_length, CreaseSpec, FoldAllStep, FoldStep, MaterialSpec, MeshSpec, PaperSpec,
-    PinSpec, Point, RampName, RegionSpec, Rgb, Script, SegmentSpec, SettleStep, SolverSpec, Step,
-    ViewSpec, DEFAULT_DT,
+    PinSpec, Point, RampName, RegionSpec, Script, SegmentSpec, SettleStep, SolverSpec, Step,
+    ViewTable, DEFAULT_DT,
 };

@@ -140,23 +140,6 @@ pub fn parse_script(text: &str, file: &str) -> Result<Script, ScriptError> {
             "solver: damping must be finite and ≥ 0".into(),
         ));
     }
-    let v = &script.view;
-    let view_err = |m: String| err(header_line("[view]", 0), None, None, format!("view: {m}"));
-    for (key, d) in [("direction", v.direction), ("up", v.up)] {
-        if let Some(d) = d {
-            let n2: f64 = d.iter().map(|c| c * c).sum();
-            if !(n2.is_finite() && n2 > 0.0) {
-                return Err(view_err(format!("{key} {d:?} must be a non-zero vector")));
-            }
-        }
-    }
-    if let Some([w, h]) = v.size {
-        if !(16..=8192).contains(&w) || !(16..=8192).contains(&h) {
-            return Err(view_err(format!(
-                "size [{w}, {h}] must be between 16 and 8192 pixels each way"
-            )));
-        }
-    }
     for (k, st) in script.steps.iter().enumerate() {
         let step_err = |m: String| err(header_line("[[step]]", k), None, Some(k + 1), m);
         check_step(st, p.width, p.height).map_err(step_err)?;

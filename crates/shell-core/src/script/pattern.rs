@@ -6,7 +6,6 @@ use fold_mesh::fold_format::{read_fold_with, ImportOptions};
 use super::apply::simulation_of;
 use super::types::{
     FoldAllStep, MaterialSpec, MeshSpec, PaperSpec, RampName, Script, SettleStep, SolverSpec, Step,
-    ViewSpec,
 };
 use super::ScriptError;
 use crate::Simulation;
@@ -129,7 +128,7 @@ pub fn pattern_script(
                 until_rest: true,
             }),
         ],
-        view: ViewSpec::default(),
+        view: Default::default(),
     };
     let sim = simulation_of(mesh, &script).map_err(|e| err(e.to_string()))?;
     Ok((script, sim))

@@ -1,4 +1,5 @@
-//! The script format, as serde types. Unknown keys are errors.
+//! The script format, as serde types. Unknown keys are errors, but for `[view]`: it is kept as
+//! written, for the command line to read and check.
 
 use serde::{Deserialize, Serialize};
 
@@ -14,76 +15,15 @@ pub struct Script {
     /// What to do, in order.
     #[serde(default, rename = "step")]
     pub steps: Vec<Step>,
-    /// How images of the run look (colours, camera); used by the renderer.
-    #[serde(default)]
-    pub view: ViewSpec,
+    /// `[view]`: how images of the run look, kept as written and unchecked. The command
+    /// line reads and checks it (colours, camera, size, creases); the physics ignores it.
+    #[serde(default, skip_serializing_if = "ViewTable::is_empty")]
+    pub view: ViewTable,
 }
 
-/// `[view]`: the look of rendered images. Every key is optional.
-#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct ViewSpec {
-    /// Colour of the paper's front (the side facing +z before folding), `"#rrggbb"`.
-    pub front: Option<Rgb>,
-    /// Colour of the paper's back, `"#rrggbb"`.
-    pub back: Option<Rgb>,
-    /// Direction from the model towards the camera. Default a three-quarter view.
-    pub direction: Option<[f64; 3]>,
-    /// The direction that points up in the image. Default +z (+y when looking along z).
-    pub up: Option<[f64; 3]>,
-    /// Orthographic instead of perspective projection. Default false.
-    #[serde(default)]
-    pub orthographic: bool,
-    /// Image size in pixels, `[width, height]`. Default `[1024, 1024]`.
-    pub size: Option<[u32; 2]>,
-    /// Draw creases as lines (mountain and valley in different colours). Default true.
-    #[serde(default = "default_true")]
-    pub creases: bool,
-}
-
-impl Default for ViewSpec {
-    fn default() -> Self {
-        ViewSpec {
-            front: None,
-            back: None,
-            direction: None,
-            up: None,
-            orthographic: false,
-            size: None,
-            creases: true,
-        }
-    }
-}
-
-/// An RGB colour written `"#rrggbb"`.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
-pub struct Rgb(pub [u8; 3]);
-
-impl std::str::FromStr for Rgb {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Rgb, String> {
-        let hex = s
-            .strip_prefix('#')
-            .filter(|h| h.len() == 6 && h.chars().all(|c| c.is_ascii_hexdigit()))
-            .ok_or_else(|| format!("colour \"{s}\" is not of the form \"#rrggbb\""))?;
-        let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).map_err(|e| e.to_string());
-        Ok(Rgb([byte(0)?, byte(2)?, byte(4)?]))
-    }
-}
-
-impl<'de> Deserialize<'de> for Rgb {
-    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Rgb, D::Error> {
-        let s = String::deserialize(d)?;
-        s.parse().map_err(serde::de::Error::custom)
-    }
-}
-
-impl Serialize for Rgb {
-    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let [r, g, b] = self.0;
-        s.serialize_str(&format!("#{r:02x}{g:02x}{b:02x}"))
-    }
-}
+/// A script's `[view]` section as written: keys and values, unread. Empty when the script
+/// has none.
+pub type ViewTable = serde_json::Map<String, serde_json::Value>;
 
 /// The sheet: size, material, mesh, gravity.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
