@@ -39,6 +39,9 @@ pub enum RenderError {
         /// Why it is refused.
         reason: String,
     },
+    /// The texture to draw into has a format the frame cannot be drawn into.
+    #[error("invalid target: {0}")]
+    InvalidTarget(String),
     /// Encoding or writing an image or animation failed.
     #[error("writing {path}: {message}")]
     Output {

@@ -3,14 +3,23 @@
 //! crease-pattern diagrams, plus PNG and animation output.
 //!
 //! The renderer takes plain data ([`Scene`], [`Diagram`]), not simulation types. It draws
-//! offscreen (no window) on whatever adapter wgpu finds: a GPU, or the lavapipe software
-//! Vulkan driver (Debian's `mesa-vulkan-drivers`). Frames are deterministic: the same input
-//! gives the same bytes on the same driver.
+//! offscreen on whatever adapter wgpu finds (a GPU, or the lavapipe software Vulkan driver,
+//! Debian's `mesa-vulkan-drivers`) and reads images back, or draws into a texture the
+//! caller holds ([`ViewTarget`]: a window surface's, on a device the caller opened with
+//! [`Renderer::from_device`]). Frames are deterministic: the same input gives the same bytes
+//! on the same driver, into an image or a texture alike.
+//!
+//! Inside, each module uses only those listed before it: errors, plain data and maths
+//! (`error`, `math`, `scene`, `style`, `camera`, `geometry`, `normals`), the frame built on
+//! the CPU (`prepare`), the device and what it draws with (`pipelines`, `gpu`, `target`),
+//! recording a frame (`draw`), and the front, [`Renderer`]. Files (`output`) need errors
+//! only.
 
 mod camera;
 mod draw;
 mod error;
 mod geometry;
+mod gpu;
 mod math;
 mod normals;
 mod output;
@@ -24,8 +33,10 @@ mod target;
 pub use camera::{Camera, Projection};
 pub use error::RenderError;
 pub use output::{encode_png, save_png, write_animation};
-pub use renderer::Renderer;
+pub use renderer::{Renderer, ViewTarget};
 pub use scene::{Diagram, DiagramLine, Line, LineKind, Scene};
 pub use style::{DiagramStyle, Style};
+/// The wgpu the renderer is built on, for the devices and textures of [`ViewTarget`].
+pub use wgpu;
 /// Backend sets for [`Renderer::with_backends`].
 pub use wgpu::Backends;

@@ -1,23 +1,30 @@
-//! The two render pipelines (paper and lines) and their shared bind group layout.
+//! The two render pipelines (paper and lines) for one colour format and sample count, and
+//! their shared bind group layout.
 
 use std::mem::size_of;
 
 use super::geometry::{LineVertex, MeshVertex};
 
-/// Colour format of the frame: plain unorm, so the bytes read back are the colours given.
-pub(crate) const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// Depth format of the frame.
 pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 pub(crate) struct Pipelines {
+    /// The colour format they draw into.
+    pub format: wgpu::TextureFormat,
+    /// Samples per pixel of the targets they draw into.
+    pub samples: u32,
     pub layout: wgpu::BindGroupLayout,
     pub mesh: wgpu::RenderPipeline,
     pub lines: wgpu::RenderPipeline,
 }
 
 impl Pipelines {
-    /// Pipelines drawing into `samples`-per-pixel targets.
-    pub(crate) fn new(device: &wgpu::Device, samples: u32) -> Pipelines {
+    /// Pipelines drawing into `format` targets of `samples` per pixel.
+    pub(crate) fn new(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        samples: u32,
+    ) -> Pipelines {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("shellfold render"),
             source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
@@ -88,7 +95,7 @@ impl Pipelines {
                     entry_point: Some(fs),
                     compilation_options: wgpu::PipelineCompilationOptions::default(),
                     targets: &[Some(wgpu::ColorTargetState {
-                        format: COLOR_FORMAT,
+                        format,
                         blend,
                         write_mask: wgpu::ColorWrites::ALL,
                     })],
@@ -117,6 +124,8 @@ impl Pipelines {
             Some(wgpu::BlendState::ALPHA_BLENDING),
         );
         Pipelines {
+            format,
+            samples,
             layout,
             mesh,
             lines,

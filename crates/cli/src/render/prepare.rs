@@ -2,7 +2,6 @@
 //! every check on the input happens before the device is touched).
 
 use super::camera::{top_down, Camera, Frame};
-use super::draw::Prepared;
 use super::error::RenderError;
 use super::geometry::{dash_pieces, push_segment, rgba, LineVertex, MeshVertex, Uniforms};
 use super::math::{is_finite, m4_to_f32, norm, sub, to_f32, V3};
@@ -22,6 +21,16 @@ const FILL_SHARE: f32 = 0.3;
 
 /// How far lines are moved towards the eye, in pixels at the framing centre.
 const LINE_OFFSET_PX: f64 = 3.0;
+
+/// Everything a frame needs, built on the CPU.
+pub(crate) struct Prepared {
+    pub width: u32,
+    pub height: u32,
+    pub background: [u8; 3],
+    pub mesh: Vec<MeshVertex>,
+    pub lines: Vec<LineVertex>,
+    pub uniforms: Uniforms,
+}
 
 fn check_indices<const N: usize>(
     what: &str,

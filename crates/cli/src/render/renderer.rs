@@ -1,67 +1,45 @@
-//! The renderer: one device and its pipelines, made once, drawing many frames.
-
-use std::sync::{Arc, Mutex};
+//! The renderer, the module's front: one device and its pipelines, made once, drawing many
+//! frames, into images read back from the device or into a caller's texture (a window
+//! surface's, say).
 
 use super::camera::Camera;
+use super::draw::{check_buffers, encode, scoped};
 use super::error::RenderError;
-use super::pipelines::{Pipelines, COLOR_FORMAT, DEPTH_FORMAT};
-use super::prepare::{prepare_diagram, prepare_scene};
+use super::gpu::{backend_names, Gpu};
+use super::pipelines::Pipelines;
+use super::prepare::{prepare_diagram, prepare_scene, Prepared};
 use super::scene::{Diagram, Scene};
 use super::style::{DiagramStyle, Style};
-use super::target::Target;
+use super::target::{strip_padding, Attachments, Readback, IMAGE_FORMAT};
 
-/// A headless renderer: owns the wgpu instance, adapter, device and pipelines. Frames are
-/// drawn offscreen and read back as RGBA images; no window or surface is involved.
+/// A renderer: owns the wgpu device and pipelines. Frames are drawn into images
+/// ([`Renderer::render`], offscreen, no window involved) or into a texture the caller
+/// holds ([`Renderer::render_to`]), such as a window surface's current texture; both give
+/// the same pixels.
 pub struct Renderer {
-    // Kept alive for the adapter and device it made.
-    _instance: wgpu::Instance,
-    pub(crate) adapter: wgpu::Adapter,
-    pub(crate) device: wgpu::Device,
-    pub(crate) queue: wgpu::Queue,
-    pub(crate) pipelines: Pipelines,
-    pub(crate) samples: u32,
-    pub(crate) target: Option<Target>,
-    /// Errors the device reported outside an error scope (device loss, say), taken and
-    /// returned by the next frame instead of wgpu's default panic.
-    pub(crate) errors: Arc<Mutex<Vec<String>>>,
+    gpu: Gpu,
+    /// Pipelines for each colour format drawn into so far, the image format's first.
+    pipelines: Vec<Pipelines>,
+    /// Kept between frames of one size and format.
+    attachments: Option<Attachments>,
+    /// Kept between images of one size.
+    readback: Option<Readback>,
 }
 
-/// Human-readable names of the backends in `b`.
-fn backend_names(b: wgpu::Backends) -> String {
-    let names: Vec<&str> = [
-        (wgpu::Backends::VULKAN, "Vulkan"),
-        (wgpu::Backends::GL, "OpenGL"),
-        (wgpu::Backends::METAL, "Metal"),
-        (wgpu::Backends::DX12, "DirectX 12"),
-        (wgpu::Backends::BROWSER_WEBGPU, "WebGPU"),
-    ]
-    .iter()
-    .filter(|(f, _)| b.contains(*f))
-    .map(|&(_, n)| n)
-    .collect();
-    if names.is_empty() {
-        "no backend".into()
-    } else {
-        names.join(", ")
-    }
-}
-
-fn open_adapter(backends: wgpu::Backends) -> Option<(wgpu::Instance, wgpu::Adapter)> {
-    if backends.is_empty() {
-        return None;
-    }
-    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-    desc.backends = backends;
-    desc.flags = wgpu::InstanceFlags::from_build_config().with_env();
-    let instance = wgpu::Instance::new(desc);
-    let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-        power_preference: wgpu::PowerPreference::HighPerformance,
-        force_fallback_adapter: false,
-        compatible_surface: None,
-        apply_limit_buckets: false,
-    }))
-    .ok()?;
-    Some((instance, adapter))
+/// A texture to draw a frame into: a window surface's current texture, or any texture
+/// made with [`wgpu::TextureUsages::RENDER_ATTACHMENT`] on the renderer's
+/// [`Renderer::device`].
+#[derive(Clone, Copy, Debug)]
+pub struct ViewTarget<'a> {
+    /// A view of the texture (one mip level, one layer).
+    pub view: &'a wgpu::TextureView,
+    /// The view's format: not sRGB (the colours are sRGB already), renderable and
+    /// blendable, e.g. `Bgra8Unorm` or `Rgba8Unorm`.
+    pub format: wgpu::TextureFormat,
+    /// Width of the texture in pixels.
+    pub width: u32,
+    /// Height of the texture in pixels.
+    pub height: u32,
 }
 
 impl Renderer {
@@ -94,55 +72,48 @@ impl Renderer {
     /// [`RenderError::NoAdapter`] when none of `backends` has an adapter here (always for an
     /// empty set); [`RenderError::Device`] when the adapter cannot open a device.
     pub fn with_backends(backends: wgpu::Backends) -> Result<Renderer, RenderError> {
-        let (instance, adapter) = open_adapter(backends).ok_or_else(|| RenderError::NoAdapter {
-            tried: backend_names(backends),
-        })?;
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("shellfold render"),
-            // Whatever the adapter offers, so large images work where the hardware allows.
-            required_limits: adapter.limits(),
-            ..wgpu::DeviceDescriptor::default()
-        }))
-        .map_err(|e| RenderError::Device(e.to_string()))?;
-        let errors = Arc::new(Mutex::new(Vec::new()));
-        let sink = Arc::clone(&errors);
-        device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
-            if let Ok(mut v) = sink.lock() {
-                v.push(e.to_string());
-            }
-        }));
-        let sink = Arc::clone(&errors);
-        device.set_device_lost_callback(move |reason, message| {
-            if let Ok(mut v) = sink.lock() {
-                v.push(format!("device lost ({reason:?}): {message}"));
-            }
-        });
-        // 4× multisampling where both formats allow it (every Vulkan driver; some GL ones
-        // do not), else none.
-        let msaa = |f| {
-            adapter
-                .get_texture_format_features(f)
-                .flags
-                .sample_count_supported(4)
-        };
-        let samples = if msaa(COLOR_FORMAT) && msaa(DEPTH_FORMAT) {
-            4
-        } else {
-            1
-        };
-        let pipelines = Pipelines::new(&device, samples);
-        let renderer = Renderer {
-            _instance: instance,
-            adapter,
-            device,
-            queue,
-            pipelines,
-            samples,
-            target: None,
-            errors,
-        };
-        take_errors(&renderer.errors)?;
-        Ok(renderer)
+        Renderer::on(Gpu::open(backends)?)
+    }
+
+    /// A renderer on a device the caller opened, e.g. on the adapter a window's surface
+    /// asked for. The renderer takes over the device's uncaptured-error handler and its
+    /// device-lost callback: what they report comes back as an error of the next frame.
+    ///
+    /// # Errors
+    /// [`RenderError::Device`] when the device reports an error while the pipelines are made.
+    pub fn from_device(
+        adapter: wgpu::Adapter,
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+    ) -> Result<Renderer, RenderError> {
+        Renderer::on(Gpu::with_device(None, adapter, device, queue))
+    }
+
+    fn on(gpu: Gpu) -> Result<Renderer, RenderError> {
+        let pipelines = Pipelines::new(&gpu.device, IMAGE_FORMAT, gpu.samples(IMAGE_FORMAT));
+        gpu.take_errors()?;
+        Ok(Renderer {
+            gpu,
+            pipelines: vec![pipelines],
+            attachments: None,
+            readback: None,
+        })
+    }
+
+    /// The device frames are drawn with: make [`ViewTarget`] textures (and configure a
+    /// window's surface) with it.
+    pub fn device(&self) -> &wgpu::Device {
+        &self.gpu.device
+    }
+
+    /// The queue frames are submitted to.
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.gpu.queue
+    }
+
+    /// The adapter the device was opened on.
+    pub fn adapter(&self) -> &wgpu::Adapter {
+        &self.gpu.adapter
     }
 
     /// Draws `scene` as seen by `camera` and returns the image (`camera.width` ×
@@ -159,9 +130,9 @@ impl Renderer {
         style: &Style,
         camera: &Camera,
     ) -> Result<image::RgbaImage, RenderError> {
-        self.check_size(camera.width, camera.height)?;
+        self.gpu.check_size(camera.width, camera.height)?;
         let frame = prepare_scene(scene, style, camera)?;
-        self.draw(&frame)
+        self.draw_image(&frame)
     }
 
     /// Draws the flat crease pattern `diagram` seen from above (orthographic, x right, y up),
@@ -177,15 +148,55 @@ impl Renderer {
         width: u32,
         height: u32,
     ) -> Result<image::RgbaImage, RenderError> {
-        self.check_size(width, height)?;
+        self.gpu.check_size(width, height)?;
         let frame = prepare_diagram(diagram, style, width, height)?;
-        self.draw(&frame)
+        self.draw_image(&frame)
+    }
+
+    /// Draws `scene` as seen by `camera` into `target`, whose size replaces the camera's,
+    /// and submits the work without waiting for it: present a surface texture afterwards.
+    /// The pixels are those [`Renderer::render`] returns, in the target's channel order.
+    ///
+    /// # Errors
+    /// As [`Renderer::render`] (no readback), and [`RenderError::InvalidTarget`] for a
+    /// format the frame cannot be drawn into.
+    pub fn render_to(
+        &mut self,
+        scene: &Scene,
+        style: &Style,
+        camera: &Camera,
+        target: &ViewTarget,
+    ) -> Result<(), RenderError> {
+        let camera = Camera {
+            width: target.width,
+            height: target.height,
+            ..camera.clone()
+        };
+        self.gpu.check_size(camera.width, camera.height)?;
+        let frame = prepare_scene(scene, style, &camera)?;
+        self.draw_view(&frame, target)
+    }
+
+    /// Draws the crease-pattern `diagram` into `target`, as [`Renderer::render_diagram`]
+    /// draws it into an image of the target's size.
+    ///
+    /// # Errors
+    /// As [`Renderer::render_to`].
+    pub fn render_diagram_to(
+        &mut self,
+        diagram: &Diagram,
+        style: &DiagramStyle,
+        target: &ViewTarget,
+    ) -> Result<(), RenderError> {
+        self.gpu.check_size(target.width, target.height)?;
+        let frame = prepare_diagram(diagram, style, target.width, target.height)?;
+        self.draw_view(&frame, target)
     }
 
     /// The adapter in words, e.g. "llvmpipe (LLVM 19.1.7, 256 bits) via Vulkan (driver
     /// Mesa 25.0.7)".
     pub fn adapter_info(&self) -> String {
-        let i = self.adapter.get_info();
+        let i = self.gpu.adapter.get_info();
         let mut s = format!("{} via {}", i.name, backend_names(i.backend.into()));
         let driver = [i.driver.as_str(), i.driver_info.as_str()]
             .into_iter()
@@ -197,17 +208,130 @@ impl Renderer {
         }
         s
     }
+
+    /// The index of the pipelines drawing into `format`, made on first use.
+    fn pipelines_for(&mut self, format: wgpu::TextureFormat) -> Result<usize, RenderError> {
+        if let Some(k) = self.pipelines.iter().position(|p| p.format == format) {
+            return Ok(k);
+        }
+        self.gpu.check_format(format)?;
+        let samples = self.gpu.samples(format);
+        let made = scoped(&self.gpu, || {
+            Pipelines::new(&self.gpu.device, format, samples)
+        })?;
+        self.pipelines.push(made);
+        Ok(self.pipelines.len() - 1)
+    }
+
+    /// Draws `frame` into `target` and submits it.
+    fn draw_view(&mut self, frame: &Prepared, target: &ViewTarget) -> Result<(), RenderError> {
+        check_buffers(&self.gpu, frame)?;
+        let k = self.pipelines_for(target.format)?;
+        let size = (frame.width, frame.height);
+        let drawn = scoped(&self.gpu, || {
+            let pipelines = &self.pipelines[k];
+            let attachments =
+                attachments_for(&mut self.attachments, &self.gpu.device, size, pipelines);
+            let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
+            encode(
+                &self.gpu.device,
+                &mut encoder,
+                pipelines,
+                attachments,
+                frame,
+                target.view,
+            );
+            self.gpu.queue.submit([encoder.finish()]);
+        });
+        if drawn.is_err() {
+            self.attachments = None;
+        }
+        drawn
+    }
+
+    /// Draws `frame` and returns its pixels.
+    fn draw_image(&mut self, frame: &Prepared) -> Result<image::RgbaImage, RenderError> {
+        let r = self.read_frame(frame);
+        if r.is_err() {
+            // A failed frame may leave the readback buffer mapped or pending: start afresh.
+            self.readback = None;
+            self.attachments = None;
+        }
+        r
+    }
+
+    fn read_frame(&mut self, frame: &Prepared) -> Result<image::RgbaImage, RenderError> {
+        check_buffers(&self.gpu, frame)?;
+        let (width, height) = (frame.width, frame.height);
+        if !matches!(&self.readback, Some(r) if r.width == width && r.height == height) {
+            self.readback = None;
+        }
+        let (polled, mapped) = scoped(&self.gpu, || {
+            let device = &self.gpu.device;
+            let pipelines = &self.pipelines[0];
+            let readback = self
+                .readback
+                .get_or_insert_with(|| Readback::new(device, width, height));
+            let attachments =
+                attachments_for(&mut self.attachments, device, (width, height), pipelines);
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("frame"),
+            });
+            encode(
+                device,
+                &mut encoder,
+                pipelines,
+                attachments,
+                frame,
+                &readback.view,
+            );
+            readback.copy(&mut encoder);
+            let index = self.gpu.queue.submit([encoder.finish()]);
+            let (tx, rx) = std::sync::mpsc::channel();
+            readback
+                .buffer
+                .slice(..)
+                .map_async(wgpu::MapMode::Read, move |r| {
+                    let _ = tx.send(r);
+                });
+            let polled = device.poll(wgpu::PollType::Wait {
+                submission_index: Some(index),
+                timeout: None,
+            });
+            (polled, rx)
+        })?;
+        polled.map_err(|e| RenderError::Device(e.to_string()))?;
+        match mapped.try_recv() {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => return Err(RenderError::Readback(e.to_string())),
+            Err(_) => return Err(RenderError::Readback("the buffer was never mapped".into())),
+        }
+        let readback = self
+            .readback
+            .as_ref()
+            .ok_or_else(|| RenderError::Readback("the readback buffer is gone".into()))?;
+        let pixels = readback
+            .buffer
+            .slice(..)
+            .get_mapped_range()
+            .map(|view| strip_padding(&view, width, height, readback.padded_row))
+            .map_err(|e| RenderError::Readback(e.to_string()));
+        readback.buffer.unmap();
+        image::RgbaImage::from_raw(width, height, pixels?)
+            .ok_or_else(|| RenderError::Readback("frame has the wrong size".into()))
+    }
 }
 
-/// Returns, as one error, what the device reported outside error scopes since the last call.
-pub(crate) fn take_errors(errors: &Mutex<Vec<String>>) -> Result<(), RenderError> {
-    let errors = match errors.lock() {
-        Ok(mut v) => std::mem::take(&mut *v),
-        Err(_) => vec!["error log poisoned".into()],
-    };
-    if errors.is_empty() {
-        Ok(())
-    } else {
-        Err(RenderError::Device(errors.join("; ")))
+/// The attachments in `slot` when they fit a `size` frame drawn with `pipelines`, else new
+/// ones put there.
+fn attachments_for<'a>(
+    slot: &'a mut Option<Attachments>,
+    device: &wgpu::Device,
+    size: (u32, u32),
+    pipelines: &Pipelines,
+) -> &'a Attachments {
+    if !matches!(slot, Some(a) if a.fits(size, pipelines.format, pipelines.samples)) {
+        *slot = None;
     }
+    slot.get_or_insert_with(|| Attachments::new(device, size, pipelines.format, pipelines.samples))
 }

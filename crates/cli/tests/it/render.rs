@@ -16,8 +16,8 @@ use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use image::RgbaImage;
 use shellfold_cli::render::{
-    encode_png, save_png, write_animation, Backends, Camera, Diagram, DiagramLine, DiagramStyle,
-    Line, LineKind, Projection, RenderError, Renderer, Scene, Style,
+    encode_png, save_png, wgpu, write_animation, Backends, Camera, Diagram, DiagramLine,
+    DiagramStyle, Line, LineKind, Projection, RenderError, Renderer, Scene, Style, ViewTarget,
 };
 
 /// One renderer for the whole suite: made once, like a real caller would.
@@ -574,4 +574,150 @@ fn animations_are_written_as_gif_and_apng() {
 
     assert!(write_animation(&[], 100, &gif).is_err());
     assert!(write_animation(&frames, 100, &dir.join("render-anim.bmp")).is_err());
+}
+
+/// A `width`×`height` texture of `format` made on the renderer's device, as a window's
+/// surface texture would be.
+fn texture(
+    r: &Renderer,
+    format: wgpu::TextureFormat,
+    (width, height): (u32, u32),
+) -> wgpu::Texture {
+    r.device().create_texture(&wgpu::TextureDescriptor {
+        label: Some("test target"),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
+/// Copies `texture` (8-bit RGBA or BGRA) back from the device as an RGBA image.
+fn read_texture(r: &Renderer, texture: &wgpu::Texture) -> RgbaImage {
+    let (width, height) = (texture.width(), texture.height());
+    let row = (4 * width).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+        * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let buffer = r.device().create_buffer(&wgpu::BufferDescriptor {
+        label: Some("test readback"),
+        size: u64::from(row * height),
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = r.device().create_command_encoder(&Default::default());
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(row),
+                rows_per_image: Some(height),
+            },
+        },
+        texture.size(),
+    );
+    let index = r.queue().submit([encoder.finish()]);
+    buffer
+        .slice(..)
+        .map_async(wgpu::MapMode::Read, |m| m.unwrap());
+    r.device()
+        .poll(wgpu::PollType::Wait {
+            submission_index: Some(index),
+            timeout: None,
+        })
+        .unwrap();
+    let data = buffer.slice(..).get_mapped_range().unwrap();
+    let bgra = texture.format() == wgpu::TextureFormat::Bgra8Unorm;
+    let mut pixels = Vec::new();
+    for line in data.chunks(row as usize).take(height as usize) {
+        for p in line[..4 * width as usize].chunks(4) {
+            pixels.extend(if bgra {
+                [p[2], p[1], p[0], p[3]]
+            } else {
+                [p[0], p[1], p[2], p[3]]
+            });
+        }
+    }
+    RgbaImage::from_raw(width, height, pixels).unwrap()
+}
+
+#[test]
+fn drawing_into_a_texture_gives_the_pixels_of_the_image() {
+    let m = folded(150.0);
+    let p = pattern();
+    let size = (100, 70);
+    let cam = Camera {
+        width: size.0,
+        height: size.1,
+        ..camera(Camera::default().direction, 1)
+    };
+    let mut r = renderer();
+    let image = r
+        .render(&m.scene(), &Style::default(), &cam)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let diagram = r
+        .render_diagram(&p.diagram(), &DiagramStyle::default(), size.0, size.1)
+        .unwrap_or_else(|e| panic!("{e}"));
+    for format in [
+        wgpu::TextureFormat::Rgba8Unorm,
+        wgpu::TextureFormat::Bgra8Unorm,
+    ] {
+        let t = texture(&r, format, size);
+        let view = t.create_view(&Default::default());
+        let target = ViewTarget {
+            view: &view,
+            format,
+            width: size.0,
+            height: size.1,
+        };
+        // The target's size wins over the camera's.
+        let small = Camera {
+            width: 16,
+            height: 16,
+            ..cam.clone()
+        };
+        r.render_to(&m.scene(), &Style::default(), &small, &target)
+            .unwrap_or_else(|e| panic!("{format:?}: {e}"));
+        let got = read_texture(&r, &t);
+        dump(&format!("texture-{format:?}"), &got);
+        assert!(
+            got.as_raw() == image.as_raw(),
+            "{format:?}: the scene differs"
+        );
+        r.render_diagram_to(&p.diagram(), &DiagramStyle::default(), &target)
+            .unwrap_or_else(|e| panic!("{format:?}: {e}"));
+        let got = read_texture(&r, &t);
+        assert!(
+            got.as_raw() == diagram.as_raw(),
+            "{format:?}: the diagram differs"
+        );
+    }
+    // Images are unchanged by the textures drawn meanwhile.
+    let again = r
+        .render(&m.scene(), &Style::default(), &cam)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(again.as_raw() == image.as_raw());
+    // An sRGB target would encode the colours twice: refused, naming the format to use.
+    let srgb = wgpu::TextureFormat::Bgra8UnormSrgb;
+    let t = texture(&r, srgb, size);
+    let view = t.create_view(&Default::default());
+    let target = ViewTarget {
+        view: &view,
+        format: srgb,
+        width: size.0,
+        height: size.1,
+    };
+    match r.render_to(&m.scene(), &Style::default(), &cam, &target) {
+        Err(e @ RenderError::InvalidTarget(_)) => {
+            assert!(e.to_string().contains("Bgra8Unorm"), "{e}");
+        }
+        other => panic!("expected InvalidTarget, got {other:?}"),
+    }
 }
