@@ -8,6 +8,7 @@
 
 mod commands;
 pub mod export;
+pub mod files;
 pub mod interrupt;
 pub mod picture;
 pub mod record;

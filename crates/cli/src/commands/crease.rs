@@ -5,7 +5,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use fold_mesh::fold_format::{write_fold_file, ExportOptions};
+use fold_mesh::fold_format::ExportOptions;
 
 use crate::picture::FlatPattern;
 use crate::render::{save_png, DiagramStyle, RenderError, Renderer};
@@ -55,8 +55,7 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
             title,
             ..ExportOptions::default()
         };
-        write_fold_file(path, m, &opts)
-            .map_err(|e| CliError::bad_input(format!("{}: {e}", path.display())))?;
+        crate::files::write_fold(path, m, &opts).map_err(CliError::bad_input)?;
         report(out, path)?;
     }
     if let Some(path) = &args.png {

@@ -116,6 +116,13 @@ fn op_name(s: &Step) -> &'static str {
     }
 }
 
+/// Keeps the first recording error.
+fn keep(first: &mut Option<String>, r: Result<(), String>) {
+    if let Err(e) = r {
+        first.get_or_insert(e);
+    }
+}
+
 /// Runs one input; `log` receives report lines (verbose step lines and errors go through
 /// the outcome instead).
 pub(crate) fn run_job(
@@ -165,13 +172,8 @@ pub(crate) fn run_job(
     bar.set_length((planned * 1000.0).round().max(1.0) as u64);
     bar.set_prefix(stem.clone());
     let mut rec_err: Option<String> = None;
-    let mut keep = |r: Result<(), String>| {
-        if let Err(e) = r {
-            rec_err.get_or_insert(e);
-        }
-    };
-    keep(rec.topology(&sim, 0));
-    keep(rec.frame(&sim, None));
+    keep(&mut rec_err, rec.topology(&sim, 0));
+    keep(&mut rec_err, rec.frame(&sim, None));
     let mut imager = Imager::new(opts.images, &view, &opts.out, &stem, planned);
     imager.observe(&sim);
     let period = 1.0 / opts.fps;
@@ -185,7 +187,7 @@ pub(crate) fn run_job(
                 steps += 1;
                 let t = s.state().t;
                 if t >= next_frame - 1e-9 * period {
-                    keep(rec.frame(s, Some(d)));
+                    keep(&mut rec_err, rec.frame(s, Some(d)));
                     while next_frame <= t + 1e-9 * period {
                         next_frame += period;
                     }
@@ -194,7 +196,7 @@ pub(crate) fn run_job(
                 imager.observe(s);
             }
             ScriptEvent::Surgery => {
-                keep(rec.topology(s, vertices));
+                keep(&mut rec_err, rec.topology(s, vertices));
                 vertices = s.mesh().n_vertices();
                 if opts.verbose {
                     log(format!(
@@ -216,36 +218,48 @@ pub(crate) fn run_job(
                 }
             }
         }
-        if interrupt::requested() {
+        // A recording that cannot be written (a full disk) ends the run too.
+        if interrupt::requested() || rec_err.is_some() {
             ControlFlow::Break(())
         } else {
             ControlFlow::Continue(())
         }
     });
     // The recording is finished whatever happened, so it stays a valid file.
-    keep(rec.finish());
-    outcome.written.push(mcap_path.clone());
+    keep(&mut rec_err, rec.finish());
+    if rec_err.is_none() {
+        outcome.written.push(mcap_path.clone());
+    }
     outcome.steps = steps;
     outcome.sim_time = sim.state().t;
     outcome.energy = sim.energy().ok().map(|e| e.total());
     // Whatever happened, the last good state is written.
     let obj = opts.out.join(format!("{stem}.obj"));
     let fold = opts.out.join(format!("{stem}.fold"));
-    let written =
-        export::write_obj(&sim, &obj).and_then(|()| export::write_fold(&sim, &stem, &fold));
+    let mut write_errors: Vec<String> = rec_err
+        .map(|e| format!("{}: {e}", mcap_path.display()))
+        .into_iter()
+        .collect();
+    let written = [
+        (obj.clone(), export::write_obj(&sim, &obj)),
+        (fold.clone(), export::write_fold(&sim, &stem, &fold)),
+    ];
+    for (path, r) in written {
+        match r {
+            Ok(()) => outcome.written.push(path),
+            Err(e) => write_errors.push(e),
+        }
+    }
     outcome.wall = t0.elapsed().as_secs_f64();
-    if let Some(e) = rec_err {
+    if !write_errors.is_empty() {
+        let stopped = match &result {
+            Err(_) => format!(" (the run stopped at t = {:.4} s)", sim.state().t),
+            Ok(()) => String::new(),
+        };
         outcome.status = Status::Failed;
-        outcome.error = Some(format!("{}: {e}", mcap_path.display()));
+        outcome.error = Some(format!("{}{stopped}", write_errors.join("; ")));
         return outcome;
     }
-    if let Err(e) = written {
-        outcome.status = Status::Failed;
-        outcome.error = Some(e);
-        return outcome;
-    }
-    outcome.written.push(obj.clone());
-    outcome.written.push(fold);
     let (images, render_error) = imager.finish(&sim);
     outcome.written.extend(images);
     outcome.wall = t0.elapsed().as_secs_f64();

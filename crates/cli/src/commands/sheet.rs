@@ -35,8 +35,8 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
         .map_or(Resolution::Minimal, Resolution::EdgeLength);
     let mesh = Mesh::rectangle(args.width, args.height, res)
         .map_err(|e| CliError::bad_input(e.to_string()))?;
-    fold_format::write_fold_file(&args.out, &mesh, &fold_format::ExportOptions::default())
-        .map_err(|e| CliError::bad_input(format!("{}: {e}", args.out.display())))?;
+    crate::files::write_fold(&args.out, &mesh, &fold_format::ExportOptions::default())
+        .map_err(CliError::bad_input)?;
     writeln!(
         out,
         "wrote {}: {} vertices, {} triangles",

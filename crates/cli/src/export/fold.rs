@@ -3,13 +3,14 @@
 
 use std::path::Path;
 
-use fold_mesh::fold_format::{write_fold_file, ExportOptions};
+use fold_mesh::fold_format::ExportOptions;
 use shell_core::Simulation;
 
-/// Writes `sim`'s crease pattern and folded state to `path`.
+/// Writes `sim`'s crease pattern and folded state to `path`, whole or not at all (see
+/// [`crate::files`]).
 ///
 /// # Errors
-/// The I/O error, with the path.
+/// The path and the system's reason.
 pub fn write_fold(sim: &Simulation, title: &str, path: &Path) -> Result<(), String> {
     let mesh = sim.mesh();
     let model = sim.model();
@@ -24,5 +25,5 @@ pub fn write_fold(sim: &Simulation, title: &str, path: &Path) -> Result<(), Stri
         folded_angles_deg: Some(per_edge),
         ..ExportOptions::default()
     };
-    write_fold_file(path, mesh, &opts).map_err(|e| format!("{}: {e}", path.display()))
+    crate::files::write_fold(path, mesh, &opts)
 }

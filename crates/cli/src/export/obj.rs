@@ -2,14 +2,15 @@
 //! coordinates, counter-clockwise triangles (front = the +z side of the flat sheet).
 
 use std::fmt::Write as _;
+use std::io::Write as _;
 use std::path::Path;
 
 use shell_core::Simulation;
 
-/// Writes `sim`'s current shape to `path`.
+/// Writes `sim`'s current shape to `path`, whole or not at all (see [`crate::files`]).
 ///
 /// # Errors
-/// The I/O error, with the path.
+/// The path and the system's reason.
 pub fn write_obj(sim: &Simulation, path: &Path) -> Result<(), String> {
     let mesh = sim.mesh();
     let x = &sim.state().x;
@@ -31,5 +32,5 @@ pub fn write_obj(sim: &Simulation, path: &Path) -> Result<(), String> {
         let [a, b, c] = t.map(|v| v.idx() + 1);
         let _ = writeln!(s, "f {a}/{a} {b}/{b} {c}/{c}");
     }
-    std::fs::write(path, s).map_err(|e| format!("{}: {e}", path.display()))
+    crate::files::write_whole(path, |w| w.write_all(s.as_bytes())).map_err(|e| e.to_string())
 }

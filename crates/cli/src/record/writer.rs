@@ -1,8 +1,6 @@
 //! Writing the recording.
 
 use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::Path;
 
 use fold_mesh::{Assignment, EdgeKind};
@@ -11,15 +9,16 @@ use shell_core::{Simulation, StepDiagnostics};
 
 use super::messages as m;
 use super::schema::descriptor_set;
+use crate::files::Output;
 
 /// Front and back colours of the paper, and the crease colours (RGBA, 0–1).
 const FRONT: [f64; 4] = [0.85, 0.2, 0.2, 1.0];
 const VALLEY: [f64; 4] = [0.1, 0.3, 0.9, 1.0];
 const MOUNTAIN: [f64; 4] = [0.9, 0.5, 0.1, 1.0];
 
-/// An open recording.
+/// An open recording, written as `<name>.part` until [`Recorder::finish`] renames it.
 pub struct Recorder {
-    w: mcap::Writer<BufWriter<File>>,
+    w: mcap::Writer<Output>,
     paper: u16,
     creases: u16,
     state: u16,
@@ -39,25 +38,39 @@ fn color(c: [f64; 4]) -> Option<m::Color> {
     })
 }
 
+/// What went wrong, with the system's reason for an I/O error (a full disk, say).
+fn reason(e: &mcap::McapError) -> String {
+    match e {
+        mcap::McapError::Io(io) => io.to_string(),
+        e => e.to_string(),
+    }
+}
+
 fn nanos(t: f64) -> u64 {
     (t.max(0.0) * 1e9).round() as u64
 }
 
 impl Recorder {
-    /// Creates `path` and writes the schemas, channels and the metadata (`script` text,
-    /// program version).
+    /// Creates the part file of `path` and writes the schemas, channels and the metadata
+    /// (`script` text, program version).
     ///
     /// # Errors
-    /// The I/O or MCAP error, as text naming the path.
+    /// The I/O or MCAP error, as text naming the path; no file is left then.
     pub fn create(path: &Path, script: &str) -> Result<Recorder, String> {
-        let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-        let file = File::create(path).map_err(|e| err(&e))?;
+        let out = Output::create(path).map_err(|e| e.to_string())?;
+        Recorder::new(out, script)
+    }
+
+    /// As [`Recorder::create`], into `out`.
+    pub(crate) fn new(out: Output, script: &str) -> Result<Recorder, String> {
+        let name = out.path().display().to_string();
+        let err = |e: &mcap::McapError| format!("{name}: {}", reason(e));
         // One compression thread: the bytes do not depend on the machine.
         let mut w = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             .compression_threads(0)
             .profile("")
-            .create(BufWriter::new(file))
+            .create(out)
             .map_err(|e| err(&e))?;
         let fox = descriptor_set(true);
         let own = descriptor_set(false);
@@ -118,7 +131,7 @@ impl Recorder {
         };
         self.w
             .write_to_known_channel(&header, data)
-            .map_err(|e| e.to_string())
+            .map_err(|e| reason(&e))
     }
 
     /// `/sim/topology` for the current mesh; `first_new_vertex` marks what the last surgery
@@ -271,11 +284,81 @@ impl Recorder {
         Ok(())
     }
 
-    /// Writes the summary and index: the file is complete and valid.
+    /// Writes the summary and index, flushes the file to the disk and renames it from its
+    /// part name onto its own: the file is complete and valid.
     ///
     /// # Errors
-    /// The MCAP error.
+    /// The MCAP or I/O error (after any earlier failure to write, too); the part file is
+    /// removed then.
     pub fn finish(mut self) -> Result<(), String> {
-        self.w.finish().map(|_| ()).map_err(|e| e.to_string())
+        self.w.finish().map_err(|e| reason(&e))?;
+        self.w
+            .into_inner()
+            .commit()
+            .map_err(|e| e.source.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::files::tests::{names, no_space, temp, FullAfter};
+
+    fn sheet() -> (String, Simulation) {
+        let text = "[paper]\nwidth = 0.1\nheight = 0.1\nmesh = { edge_length = 0.01 }\n";
+        let script = shell_core::script::parse_script(text, "s.toml").unwrap();
+        (
+            text.to_string(),
+            shell_core::script::build(&script).unwrap(),
+        )
+    }
+
+    #[test]
+    fn a_recording_is_a_part_file_until_finished() {
+        let dir = temp("recording");
+        let path = dir.join("s.mcap");
+        let (text, sim) = sheet();
+        let mut rec = Recorder::create(&path, &text).unwrap();
+        rec.topology(&sim, 0).unwrap();
+        rec.frame(&sim, None).unwrap();
+        assert_eq!(names(&dir), ["s.mcap.part"]);
+        rec.finish().unwrap();
+        assert_eq!(names(&dir), ["s.mcap"]);
+        let bytes = std::fs::read(&path).unwrap();
+        assert!(mcap::Summary::read(&bytes).unwrap().is_some());
+    }
+
+    /// Records 50 frames of `sim` into `out`; returns the errors in order.
+    fn record(out: Output, text: &str, sim: &Simulation) -> Vec<String> {
+        let mut errors = Vec::new();
+        match Recorder::new(out, text) {
+            Err(e) => errors.push(e),
+            Ok(mut rec) => {
+                errors.extend(rec.topology(sim, 0).err());
+                for _ in 0..50 {
+                    errors.extend(rec.frame(sim, None).err());
+                }
+                errors.extend(rec.finish().err());
+            }
+        }
+        errors
+    }
+
+    #[test]
+    fn a_full_disk_is_reported_with_its_reason_and_leaves_no_recording() {
+        let (text, sim) = sheet();
+        let dir = temp("full");
+        let path = dir.join("s.mcap");
+        assert!(record(Output::create(&path).unwrap(), &text, &sim).is_empty());
+        let size = std::fs::metadata(&path).unwrap().len() as usize;
+        std::fs::remove_file(&path).unwrap();
+        // Full before the header, among the frames, and at the last byte of the summary.
+        for left in [0, size / 3, size - 1] {
+            let out = Output::create_with(&path, FullAfter::wrap(left)).unwrap();
+            let errors = record(out, &text, &sim);
+            let first = errors.first().unwrap_or_else(|| panic!("{left}: no error"));
+            assert!(first.ends_with(&no_space()), "{left} of {size}: {first}");
+            assert!(names(&dir).is_empty(), "{left}: {:?}", names(&dir));
+        }
     }
 }

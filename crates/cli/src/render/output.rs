@@ -1,19 +1,25 @@
-//! Images and animations to bytes and files.
+//! Images and animations to bytes and files. Files are written whole or not at all
+//! ([`crate::files`]): a failure leaves no file, and its error names the path and the
+//! system's reason.
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::Path;
 
 use image::codecs::gif::{GifEncoder, Repeat};
 use image::{Delay, Frame, RgbaImage};
 
 use super::error::RenderError;
+use crate::files::{write_whole, Output, WriteError};
 
 fn output_error(path: &Path, e: impl std::fmt::Display) -> RenderError {
     RenderError::Output {
         path: path.display().to_string(),
         message: e.to_string(),
     }
+}
+
+fn write_error(e: WriteError) -> RenderError {
+    output_error(&e.path, e.source)
 }
 
 /// `img` as PNG bytes.
@@ -33,7 +39,7 @@ pub fn encode_png(img: &RgbaImage) -> Result<Vec<u8>, RenderError> {
 /// [`RenderError::Output`] when encoding or writing fails.
 pub fn save_png(img: &RgbaImage, path: &Path) -> Result<(), RenderError> {
     let bytes = encode_png(img)?;
-    std::fs::write(path, bytes).map_err(|e| output_error(path, e))
+    write_whole(path, |w| w.write_all(&bytes)).map_err(write_error)
 }
 
 /// Writes `frames` as an endlessly looping animation with `delay_ms` between frames: GIF
@@ -53,23 +59,46 @@ pub fn write_animation(
     if frames.iter().any(|f| f.dimensions() != first.dimensions()) {
         return Err(err("frames differ in size"));
     }
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    let file = File::create(path).map_err(|e| output_error(path, e))?;
-    let mut w = BufWriter::new(file);
-    match ext.as_deref() {
-        Some("gif") => write_gif(frames, delay_ms, &mut w).map_err(|e| output_error(path, e))?,
-        Some("png" | "apng") => {
-            write_apng(frames, delay_ms, &mut w).map_err(|e| output_error(path, e))?;
-        }
-        _ => return Err(err("unknown animation format: use .gif, .png or .apng")),
-    }
-    w.flush().map_err(|e| output_error(path, e))
+    let format = animation_format(path)
+        .ok_or_else(|| err("unknown animation format: use .gif, .png or .apng"))?;
+    let out = Output::create(path).map_err(write_error)?;
+    write_animation_into(frames, delay_ms, format, out)
 }
 
-fn write_gif(frames: &[RgbaImage], delay_ms: u32, w: impl Write) -> image::ImageResult<()> {
+/// The animation formats, by file extension.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+enum AnimationFormat {
+    Gif,
+    Apng,
+}
+
+fn animation_format(path: &Path) -> Option<AnimationFormat> {
+    let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+    match ext.as_str() {
+        "gif" => Some(AnimationFormat::Gif),
+        "png" | "apng" => Some(AnimationFormat::Apng),
+        _ => None,
+    }
+}
+
+/// Encodes `frames` into `out` and commits it; on failure `out` is dropped, so its part is
+/// removed.
+fn write_animation_into(
+    frames: &[RgbaImage],
+    delay_ms: u32,
+    format: AnimationFormat,
+    mut out: Output,
+) -> Result<(), RenderError> {
+    let path = out.path().to_path_buf();
+    let encoded = match format {
+        AnimationFormat::Gif => write_gif(frames, delay_ms, &mut out).map_err(|e| e.to_string()),
+        AnimationFormat::Apng => write_apng(frames, delay_ms, &mut out).map_err(|e| e.to_string()),
+    };
+    encoded.map_err(|m| output_error(&path, m))?;
+    out.commit().map_err(write_error)
+}
+
+fn write_gif(frames: &[RgbaImage], delay_ms: u32, w: &mut impl Write) -> image::ImageResult<()> {
     // Speed 10 of 1–30: paper renders have few colours, and 1 is very slow at 1024².
     let mut enc = GifEncoder::new_with_speed(w, 10);
     enc.set_repeat(Repeat::Infinite)?;
@@ -83,7 +112,7 @@ fn write_gif(frames: &[RgbaImage], delay_ms: u32, w: impl Write) -> image::Image
 fn write_apng(
     frames: &[RgbaImage],
     delay_ms: u32,
-    w: impl Write,
+    w: &mut impl Write,
 ) -> Result<(), png::EncodingError> {
     let (width, height) = frames[0].dimensions();
     let mut enc = png::Encoder::new(w, width, height);
@@ -99,4 +128,43 @@ fn write_apng(
         writer.write_image_data(f.as_raw())?;
     }
     writer.finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::files::tests::{names, no_space, temp, FullAfter};
+
+    #[test]
+    fn an_animation_on_a_full_disk_names_the_file_and_the_reason_and_leaves_nothing() {
+        let frames: Vec<RgbaImage> = (0..3u8)
+            .map(|k| {
+                RgbaImage::from_fn(64, 64, |x, y| image::Rgba([k * 80, x as u8, y as u8, 255]))
+            })
+            .collect();
+        for (name, format) in [
+            ("a.gif", AnimationFormat::Gif),
+            ("a.png", AnimationFormat::Apng),
+        ] {
+            let dir = temp(&format!("anim-{name}"));
+            let path = dir.join(name);
+            let out = Output::create_with(&path, FullAfter::wrap(300)).unwrap();
+            let e = write_animation_into(&frames, 100, format, out)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.starts_with(&format!("writing {}: ", path.display())),
+                "{e}"
+            );
+            assert!(e.ends_with(&no_space()), "{e}");
+            assert!(names(&dir).is_empty(), "{name}: {:?}", names(&dir));
+            // With room, the same frames make the file.
+            write_animation(&frames, 100, &path).unwrap();
+            assert_eq!(names(&dir), [name]);
+        }
+        // An unknown extension writes nothing.
+        let dir = temp("anim-bmp");
+        assert!(write_animation(&frames, 100, &dir.join("a.bmp")).is_err());
+        assert!(names(&dir).is_empty());
+    }
 }

@@ -47,12 +47,15 @@ fn ctrl_c_stops_the_run_and_finishes_the_recording() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // Wait until it is simulating (the recording exists), then a little more.
+    // Wait until it is simulating (the recording is being written), then a little more.
+    let part = out.join("long.mcap.part");
     let t0 = Instant::now();
-    while !out.join("long.mcap").exists() && t0.elapsed() < Duration::from_secs(60) {
+    while !part.exists() && t0.elapsed() < Duration::from_secs(60) {
         std::thread::sleep(Duration::from_millis(50));
     }
     std::thread::sleep(Duration::from_millis(1500));
+    // Until it is finished, the recording has its part name only.
+    assert!(part.is_file() && !out.join("long.mcap").exists());
     let killed = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
@@ -63,6 +66,7 @@ fn ctrl_c_stops_the_run_and_finishes_the_recording() {
     assert_eq!(output.status.code(), Some(130), "{err}");
     assert!(err.contains("step 2: interrupted"), "{err}");
     assert!(mcap_is_complete(&out.join("long.mcap")) >= 2);
+    assert!(!part.exists());
     let obj = std::fs::read_to_string(out.join("long.obj")).unwrap();
     assert!(obj.contains("\nf ") && !obj.contains("NaN"));
     assert!(out.join("long.fold").is_file());
