@@ -1,4 +1,7 @@
 //! The MCAP recording of a run: protobuf messages, zstd chunks, log time = simulation time.
+//! It is written as `<name>.mcap.part` and renamed when finished; each frame closes a chunk
+//! and goes to the system at once, so a killed run's part file holds every frame but the
+//! one being written (readers that stop at a cut-off record recover them).
 //!
 //! Channels: `/viz/paper` and `/viz/creases` (`foxglove.SceneUpdate`, self-contained per frame
 //! so players can seek), `/sim/state`, `/sim/topology` (at the start and after each surgery),

@@ -16,7 +16,8 @@ const FRONT: [f64; 4] = [0.85, 0.2, 0.2, 1.0];
 const VALLEY: [f64; 4] = [0.1, 0.3, 0.9, 1.0];
 const MOUNTAIN: [f64; 4] = [0.9, 0.5, 0.1, 1.0];
 
-/// An open recording, written as `<name>.part` until [`Recorder::finish`] renames it.
+/// An open recording, written as `<name>.part` until [`Recorder::finish`] renames it. Each
+/// frame is a finished chunk as soon as [`Recorder::frame`] returns.
 pub struct Recorder {
     w: mcap::Writer<Output>,
     paper: u16,
@@ -162,7 +163,9 @@ impl Recorder {
         self.put(self.topology, sim.state().t, &msg.encode_to_vec())
     }
 
-    /// One frame: the paper and creases for viewers, the state, edge angles and diagnostics.
+    /// One frame: the paper and creases for viewers, the state, edge angles and diagnostics,
+    /// in a chunk of their own (with the topology recorded since the last frame), written
+    /// through to the system.
     ///
     /// # Errors
     /// The MCAP error.
@@ -281,7 +284,10 @@ impl Recorder {
             self.put(self.diagnostics, t, &msg.encode_to_vec())?;
         }
         self.frame += 1;
-        Ok(())
+        // The frame ends its chunk, handed to the system: a run killed later (kill -9, power
+        // kept) leaves a file readable up to here. Chunk bounds follow frames, not the
+        // clock, so a re-run still writes the same bytes.
+        self.w.flush().map_err(|e| reason(&e))
     }
 
     /// Writes the summary and index, flushes the file to the disk and renames it from its
@@ -302,6 +308,7 @@ impl Recorder {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::files::part_path;
     use crate::files::tests::{names, no_space, temp, FullAfter};
 
     fn sheet() -> (String, Simulation) {
@@ -359,6 +366,65 @@ mod tests {
             let first = errors.first().unwrap_or_else(|| panic!("{left}: no error"));
             assert!(first.ends_with(&no_space()), "{left} of {size}: {first}");
             assert!(names(&dir).is_empty(), "{left}: {:?}", names(&dir));
+        }
+    }
+
+    /// The `/sim/state` frame numbers a reader gets out of `bytes`, reading until the first
+    /// error (where a cut-off file ends).
+    fn frames_read(bytes: &[u8]) -> Vec<u64> {
+        let Ok(stream) = mcap::MessageStream::new(bytes) else {
+            return Vec::new();
+        };
+        stream
+            .map_while(Result::ok)
+            .filter(|m| m.channel.topic == "/sim/state")
+            .map(|m| m::State::decode(&*m.data).unwrap().frame)
+            .collect()
+    }
+
+    #[test]
+    fn a_recording_cut_anywhere_gives_every_frame_written_before_the_cut() {
+        let (text, sim) = sheet();
+        let dir = temp("cut");
+        let path = dir.join("s.mcap");
+        let mut rec = Recorder::create(&path, &text).unwrap();
+        rec.topology(&sim, 0).unwrap();
+        // Where the part file ends after each frame: what a kill then leaves.
+        let mut ends = Vec::new();
+        for _ in 0..6 {
+            rec.frame(&sim, None).unwrap();
+            ends.push(std::fs::metadata(part_path(&path)).unwrap().len() as usize);
+        }
+        rec.finish().unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(frames_read(&bytes), [0, 1, 2, 3, 4, 5]);
+        // One chunk a frame (after the schemas' chunk), each on the system once its frame is
+        // recorded.
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        let chunk_ends: Vec<usize> = summary
+            .chunk_indexes
+            .iter()
+            .filter(|c| !c.message_index_offsets.is_empty())
+            .map(|c| (c.chunk_start_offset + c.chunk_length) as usize)
+            .collect();
+        assert_eq!(chunk_ends.len(), ends.len());
+        for (k, (&c, &e)) in chunk_ends.iter().zip(&ends).enumerate() {
+            assert!(c <= e, "frame {k}: chunk ends at {c}, the file at {e}");
+        }
+        // Cut at every 37th byte from the end of the first chunk on, and around each chunk's
+        // end: every frame of a whole chunk is read.
+        let cuts = (chunk_ends[0]..bytes.len())
+            .step_by(37)
+            .chain(chunk_ends.iter().flat_map(|&e| [e - 1, e, e + 1]));
+        for cut in cuts {
+            let whole = chunk_ends.iter().filter(|&&e| e <= cut).count() as u64;
+            let want: Vec<u64> = (0..whole).collect();
+            assert_eq!(
+                frames_read(&bytes[..cut]),
+                want,
+                "cut at {cut} of {}",
+                bytes.len()
+            );
         }
     }
 }
