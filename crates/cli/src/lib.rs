@@ -1,10 +1,18 @@
 //! The `shellfold` command line as a library: [`run`] parses arguments and executes a
 //! command, so tests (and the Python package) call exactly what the binary does.
 //!
-//! Commands: `run` (fold a script: MCAP recording, OBJ and FOLD of the result), `check`
-//! (parse a script and cut its creases), `crease` (a script's flat crease pattern as FOLD),
-//! `inspect` (read a FOLD crease pattern and report it) and `sheet` (a triangulated sheet as
-//! FOLD).
+//! Commands: `run` (fold a script: MCAP recording, OBJ and FOLD of the result, PNG images),
+//! `render` (a recorded frame as PNG), `check` (parse a script and cut its creases),
+//! `crease` (a script's flat crease pattern as FOLD and as a diagram), `inspect` (read a
+//! FOLD crease pattern and report it) and `sheet` (a triangulated sheet as FOLD).
+//!
+//! Modules: [`render`] draws folded sheets and crease diagrams with wgpu, into images or a
+//! window's texture; [`picture`] turns a simulation or a recording into what it draws;
+//! [`view`] reads a script's `[view]`; [`record`] writes the MCAP recording; [`export`]
+//! writes OBJ and FOLD; [`files`] makes every output file whole or absent; [`interrupt`]
+//! handles Ctrl-C.
+
+#![warn(missing_docs)]
 
 mod commands;
 pub mod export;

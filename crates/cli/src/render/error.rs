@@ -45,7 +45,7 @@ pub enum RenderError {
     /// Encoding or writing an image or animation failed.
     #[error("writing {path}: {message}")]
     Output {
-        /// The file (or "<memory>" when encoding in memory).
+        /// The file (or `<memory>` when encoding in memory).
         path: String,
         /// What went wrong.
         message: String,
