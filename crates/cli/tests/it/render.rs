@@ -721,3 +721,28 @@ fn drawing_into_a_texture_gives_the_pixels_of_the_image() {
         other => panic!("expected InvalidTarget, got {other:?}"),
     }
 }
+
+#[test]
+fn a_renderer_on_a_callers_device_draws_the_same_image() {
+    let m = folded(150.0);
+    let cam = camera(Camera::default().direction, 64);
+    let (adapter, want) = {
+        let mut r = renderer();
+        let img = r
+            .render(&m.scene(), &Style::default(), &cam)
+            .unwrap_or_else(|e| panic!("{e}"));
+        (r.adapter().clone(), img)
+    };
+    // As a window would: the caller opens the device (here on the same adapter).
+    let (device, queue) =
+        pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor::default()))
+            .unwrap_or_else(|e| panic!("{e}"));
+    let mut own = Renderer::from_device(adapter, device, queue).unwrap_or_else(|e| panic!("{e}"));
+    let got = own
+        .render(&m.scene(), &Style::default(), &cam)
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(
+        got.as_raw() == want.as_raw(),
+        "the caller's device draws otherwise"
+    );
+}
