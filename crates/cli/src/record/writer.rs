@@ -1,8 +1,6 @@
 //! Writing the recording.
 
 use std::collections::BTreeMap;
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::Path;
 
 use fold_mesh::{Assignment, EdgeKind};
@@ -11,15 +9,17 @@ use shell_core::{Simulation, StepDiagnostics};
 
 use super::messages as m;
 use super::schema::descriptor_set;
+use crate::files::Output;
 
 /// Front and back colours of the paper, and the crease colours (RGBA, 0–1).
 const FRONT: [f64; 4] = [0.85, 0.2, 0.2, 1.0];
 const VALLEY: [f64; 4] = [0.1, 0.3, 0.9, 1.0];
 const MOUNTAIN: [f64; 4] = [0.9, 0.5, 0.1, 1.0];
 
-/// An open recording.
+/// An open recording, written as `<name>.part` until [`Recorder::finish`] renames it. Each
+/// frame is a finished chunk as soon as [`Recorder::frame`] returns.
 pub struct Recorder {
-    w: mcap::Writer<BufWriter<File>>,
+    w: mcap::Writer<Output>,
     paper: u16,
     creases: u16,
     state: u16,
@@ -39,25 +39,39 @@ fn color(c: [f64; 4]) -> Option<m::Color> {
     })
 }
 
+/// What went wrong, with the system's reason for an I/O error (a full disk, say).
+fn reason(e: &mcap::McapError) -> String {
+    match e {
+        mcap::McapError::Io(io) => io.to_string(),
+        e => e.to_string(),
+    }
+}
+
 fn nanos(t: f64) -> u64 {
     (t.max(0.0) * 1e9).round() as u64
 }
 
 impl Recorder {
-    /// Creates `path` and writes the schemas, channels and the metadata (`script` text,
-    /// program version).
+    /// Creates the part file of `path` and writes the schemas, channels and the metadata
+    /// (`script` text, program version).
     ///
     /// # Errors
-    /// The I/O or MCAP error, as text naming the path.
+    /// The I/O or MCAP error, as text naming the path; no file is left then.
     pub fn create(path: &Path, script: &str) -> Result<Recorder, String> {
-        let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-        let file = File::create(path).map_err(|e| err(&e))?;
+        let out = Output::create(path).map_err(|e| e.to_string())?;
+        Recorder::new(out, script)
+    }
+
+    /// As [`Recorder::create`], into `out`.
+    pub(crate) fn new(out: Output, script: &str) -> Result<Recorder, String> {
+        let name = out.path().display().to_string();
+        let err = |e: &mcap::McapError| format!("{name}: {}", reason(e));
         // One compression thread: the bytes do not depend on the machine.
         let mut w = mcap::WriteOptions::new()
             .compression(Some(mcap::Compression::Zstd))
             .compression_threads(0)
             .profile("")
-            .create(BufWriter::new(file))
+            .create(out)
             .map_err(|e| err(&e))?;
         let fox = descriptor_set(true);
         let own = descriptor_set(false);
@@ -118,7 +132,7 @@ impl Recorder {
         };
         self.w
             .write_to_known_channel(&header, data)
-            .map_err(|e| e.to_string())
+            .map_err(|e| reason(&e))
     }
 
     /// `/sim/topology` for the current mesh; `first_new_vertex` marks what the last surgery
@@ -149,7 +163,9 @@ impl Recorder {
         self.put(self.topology, sim.state().t, &msg.encode_to_vec())
     }
 
-    /// One frame: the paper and creases for viewers, the state, edge angles and diagnostics.
+    /// One frame: the paper and creases for viewers, the state, edge angles and diagnostics,
+    /// in a chunk of their own (with the topology recorded since the last frame), written
+    /// through to the system.
     ///
     /// # Errors
     /// The MCAP error.
@@ -268,14 +284,147 @@ impl Recorder {
             self.put(self.diagnostics, t, &msg.encode_to_vec())?;
         }
         self.frame += 1;
-        Ok(())
+        // The frame ends its chunk, handed to the system: a run killed later (kill -9, power
+        // kept) leaves a file readable up to here. Chunk bounds follow frames, not the
+        // clock, so a re-run still writes the same bytes.
+        self.w.flush().map_err(|e| reason(&e))
     }
 
-    /// Writes the summary and index: the file is complete and valid.
+    /// Writes the summary and index, flushes the file to the disk and renames it from its
+    /// part name onto its own: the file is complete and valid.
     ///
     /// # Errors
-    /// The MCAP error.
+    /// The MCAP or I/O error (after any earlier failure to write, too); the part file is
+    /// removed then.
     pub fn finish(mut self) -> Result<(), String> {
-        self.w.finish().map(|_| ()).map_err(|e| e.to_string())
+        self.w.finish().map_err(|e| reason(&e))?;
+        self.w
+            .into_inner()
+            .commit()
+            .map_err(|e| e.source.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::files::part_path;
+    use crate::files::tests::{names, no_space, temp, FullAfter};
+
+    fn sheet() -> (String, Simulation) {
+        let text = "[paper]\nwidth = 0.1\nheight = 0.1\nmesh = { edge_length = 0.01 }\n";
+        let script = shell_core::script::parse_script(text, "s.toml").unwrap();
+        (
+            text.to_string(),
+            shell_core::script::build(&script).unwrap(),
+        )
+    }
+
+    #[test]
+    fn a_recording_is_a_part_file_until_finished() {
+        let dir = temp("recording");
+        let path = dir.join("s.mcap");
+        let (text, sim) = sheet();
+        let mut rec = Recorder::create(&path, &text).unwrap();
+        rec.topology(&sim, 0).unwrap();
+        rec.frame(&sim, None).unwrap();
+        assert_eq!(names(&dir), ["s.mcap.part"]);
+        rec.finish().unwrap();
+        assert_eq!(names(&dir), ["s.mcap"]);
+        let bytes = std::fs::read(&path).unwrap();
+        assert!(mcap::Summary::read(&bytes).unwrap().is_some());
+    }
+
+    /// Records 50 frames of `sim` into `out`; returns the errors in order.
+    fn record(out: Output, text: &str, sim: &Simulation) -> Vec<String> {
+        let mut errors = Vec::new();
+        match Recorder::new(out, text) {
+            Err(e) => errors.push(e),
+            Ok(mut rec) => {
+                errors.extend(rec.topology(sim, 0).err());
+                for _ in 0..50 {
+                    errors.extend(rec.frame(sim, None).err());
+                }
+                errors.extend(rec.finish().err());
+            }
+        }
+        errors
+    }
+
+    #[test]
+    fn a_full_disk_is_reported_with_its_reason_and_leaves_no_recording() {
+        let (text, sim) = sheet();
+        let dir = temp("full");
+        let path = dir.join("s.mcap");
+        assert!(record(Output::create(&path).unwrap(), &text, &sim).is_empty());
+        let size = std::fs::metadata(&path).unwrap().len() as usize;
+        std::fs::remove_file(&path).unwrap();
+        // Full before the header, among the frames, and at the last byte of the summary.
+        for left in [0, size / 3, size - 1] {
+            let out = Output::create_with(&path, FullAfter::wrap(left)).unwrap();
+            let errors = record(out, &text, &sim);
+            let first = errors.first().unwrap_or_else(|| panic!("{left}: no error"));
+            assert!(first.ends_with(&no_space()), "{left} of {size}: {first}");
+            assert!(names(&dir).is_empty(), "{left}: {:?}", names(&dir));
+        }
+    }
+
+    /// The `/sim/state` frame numbers a reader gets out of `bytes`, reading until the first
+    /// error (where a cut-off file ends).
+    fn frames_read(bytes: &[u8]) -> Vec<u64> {
+        let Ok(stream) = mcap::MessageStream::new(bytes) else {
+            return Vec::new();
+        };
+        stream
+            .map_while(Result::ok)
+            .filter(|m| m.channel.topic == "/sim/state")
+            .map(|m| m::State::decode(&*m.data).unwrap().frame)
+            .collect()
+    }
+
+    #[test]
+    fn a_recording_cut_anywhere_gives_every_frame_written_before_the_cut() {
+        let (text, sim) = sheet();
+        let dir = temp("cut");
+        let path = dir.join("s.mcap");
+        let mut rec = Recorder::create(&path, &text).unwrap();
+        rec.topology(&sim, 0).unwrap();
+        // Where the part file ends after each frame: what a kill then leaves.
+        let mut ends = Vec::new();
+        for _ in 0..6 {
+            rec.frame(&sim, None).unwrap();
+            ends.push(std::fs::metadata(part_path(&path)).unwrap().len() as usize);
+        }
+        rec.finish().unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(frames_read(&bytes), [0, 1, 2, 3, 4, 5]);
+        // One chunk a frame (after the schemas' chunk), each on the system once its frame is
+        // recorded.
+        let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+        let chunk_ends: Vec<usize> = summary
+            .chunk_indexes
+            .iter()
+            .filter(|c| !c.message_index_offsets.is_empty())
+            .map(|c| (c.chunk_start_offset + c.chunk_length) as usize)
+            .collect();
+        assert_eq!(chunk_ends.len(), ends.len());
+        for (k, (&c, &e)) in chunk_ends.iter().zip(&ends).enumerate() {
+            assert!(c <= e, "frame {k}: chunk ends at {c}, the file at {e}");
+        }
+        // Cut at every 37th byte from the end of the first chunk on, and around each chunk's
+        // end: every frame of a whole chunk is read.
+        let cuts = (chunk_ends[0]..bytes.len())
+            .step_by(37)
+            .chain(chunk_ends.iter().flat_map(|&e| [e - 1, e, e + 1]));
+        for cut in cuts {
+            let whole = chunk_ends.iter().filter(|&&e| e <= cut).count() as u64;
+            let want: Vec<u64> = (0..whole).collect();
+            assert_eq!(
+                frames_read(&bytes[..cut]),
+                want,
+                "cut at {cut} of {}",
+                bytes.len()
+            );
+        }
     }
 }
