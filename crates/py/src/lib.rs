@@ -1,7 +1,8 @@
 //! Python bindings of shellfold: the native module `shellfold._shellfold`, built by maturin.
 //!
 //! The Python package `shellfold` (in `python/shellfold`) re-exports these classes and adds
-//! `run_script`, which calls `run_cli` (the `shellfold` command line as a library). Every
+//! `run_script`, which calls `run_cli` (the `shellfold` command line as a library), and
+//! `fold_script` and `sweep`, built on `script::fold_script`. Every
 //! array that goes to Python is a fresh copy; every array that comes in is checked for shape,
 //! dtype and finiteness before it reaches the engine, so no Rust panic crosses the boundary
 //! (a panic would be a bug; long calls still catch one and raise `SimulationError`).
@@ -13,6 +14,7 @@ use pyo3::prelude::*;
 mod arrays;
 mod errors;
 mod material;
+mod script;
 mod sheet;
 
 pub use errors::SimulationError;
@@ -50,6 +52,7 @@ fn _shellfold(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Material>()?;
     m.add_class::<Sheet>()?;
     m.add_function(wrap_pyfunction!(run_cli, m)?)?;
+    m.add_function(wrap_pyfunction!(script::fold_script, m)?)?;
     m.add(
         "MATERIAL_PRESETS",
         pyo3::types::PyTuple::new(m.py(), shell_core::PRESET_NAMES)?,

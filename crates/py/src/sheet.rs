@@ -23,7 +23,7 @@ use crate::errors::{no_panic, sim_error, value_error};
 use crate::material::Material;
 
 /// How often long loops look for Ctrl-C.
-const SIGNAL_POLL: Duration = Duration::from_millis(100);
+pub(crate) const SIGNAL_POLL: Duration = Duration::from_millis(100);
 
 /// The longest a `settle()` without a duration runs beyond the end of the running folds (s):
 /// a script's default settle duration.
@@ -38,7 +38,24 @@ pub struct Sheet {
     /// Material-space bounding box of the flat sheet (named points refer to it).
     lo: [f64; 2],
     hi: [f64; 2],
+    tally: Tally,
+}
+
+/// The time steps a sheet has taken: the last one's diagnostics and running totals.
+#[derive(Default)]
+pub(crate) struct Tally {
     last: Option<StepDiagnostics>,
+    steps: usize,
+    newton_iterations: usize,
+}
+
+impl Tally {
+    /// Counts one time step.
+    pub(crate) fn record(&mut self, d: &StepDiagnostics) {
+        self.steps += 1;
+        self.newton_iterations += d.newton_iterations;
+        self.last = Some(d.clone());
+    }
 }
 
 /// A failure inside a loop run without the GIL: the engine's, or Ctrl-C's `KeyboardInterrupt`.
@@ -215,15 +232,21 @@ impl Sheet {
             SolverParams::new(Integrator::from_name(s.integrator).map_err(value_error)?);
         params.damping.mass = s.mass_damping;
         params.damping.stiffness = s.stiffness_damping;
-        let (lo, hi) = mesh.uv_bounds();
         let sim = Simulation::new(mesh, material, opts, params).map_err(|e| sim_error(&e))?;
-        Ok(Sheet {
+        Ok(Sheet::of_simulation(sim, dt, Tally::default()))
+    }
+
+    /// A sheet driving `sim` at time step `dt` (checked by the caller), having taken the
+    /// steps in `tally`.
+    pub(crate) fn of_simulation(sim: Simulation, dt: f64, tally: Tally) -> Sheet {
+        let (lo, hi) = sim.mesh().uv_bounds();
+        Sheet {
             sim,
             dt,
             lo,
             hi,
-            last: None,
-        })
+            tally,
+        }
     }
 
     /// The larger side of the flat sheet's bounding box (scripts' tolerance scale).
@@ -508,13 +531,13 @@ impl Sheet {
     fn step(&mut self, py: Python<'_>, n: i64) -> PyResult<()> {
         let n =
             usize::try_from(n).map_err(|_| value_error(format!("n = {n} steps must be ≥ 0")))?;
-        let (sim, dt, last) = (&mut self.sim, self.dt, &mut self.last);
+        let (sim, dt, tally) = (&mut self.sim, self.dt, &mut self.tally);
         py.detach(|| {
             no_panic(|| {
                 let mut poll = SignalPoll::new();
                 let r = (|| {
                     for _ in 0..n {
-                        *last = Some(sim.step(dt)?);
+                        tally.record(&sim.step(dt)?);
                         poll.poll()?;
                     }
                     Ok(())
@@ -529,13 +552,13 @@ impl Sheet {
     /// script's fold step does after cutting its creases.
     fn run(&mut self, py: Python<'_>, duration: f64) -> PyResult<()> {
         let duration = check_duration("duration", duration)?;
-        let (sim, dt, last) = (&mut self.sim, self.dt, &mut self.last);
+        let (sim, dt, tally) = (&mut self.sim, self.dt, &mut self.tally);
         py.detach(|| {
             no_panic(|| {
                 let mut poll = SignalPoll::new();
                 let r = run_for(sim, dt, duration, false, &mut |_, e| {
                     if let shell_core::script::ScriptEvent::Stepped(d) = e {
-                        *last = Some(d.clone());
+                        tally.record(d);
                     }
                     poll.poll()
                 });
@@ -558,13 +581,13 @@ impl Sheet {
                 left.max(0.0) + SETTLE_MARGIN
             }
         };
-        let (sim, dt, last) = (&mut self.sim, self.dt, &mut self.last);
+        let (sim, dt, tally) = (&mut self.sim, self.dt, &mut self.tally);
         let settled = py.detach(|| {
             no_panic(|| {
                 let mut poll = SignalPoll::new();
                 let r = run_for(sim, dt, duration, true, &mut |_, e| {
                     if let shell_core::script::ScriptEvent::Stepped(d) = e {
-                        *last = Some(d.clone());
+                        tally.record(d);
                     }
                     poll.poll()
                 });
@@ -697,7 +720,7 @@ impl Sheet {
     /// What the last time step did (None before the first): time, step length, sub-steps,
     /// Newton and solver work, the residual force, energies and timings.
     fn diagnostics<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        let Some(s) = &self.last else {
+        let Some(s) = &self.tally.last else {
             return Ok(None);
         };
         let d = PyDict::new(py);
@@ -786,7 +809,24 @@ impl Sheet {
 
     /// True when the last step ended at equilibrium (False before the first step).
     fn is_settled(&self) -> bool {
-        self.last.as_ref().is_some_and(|d| self.sim.is_settled(d))
+        self.tally
+            .last
+            .as_ref()
+            .is_some_and(|d| self.sim.is_settled(d))
+    }
+
+    /// Time steps taken since the sheet was made (by `step`, `run`, `settle`, or the
+    /// script of `fold_script`).
+    #[getter]
+    fn n_steps(&self) -> usize {
+        self.tally.steps
+    }
+
+    /// Newton iterations of all the time steps taken since the sheet was made (0 for the
+    /// explicit integrators).
+    #[getter]
+    fn n_newton_iterations(&self) -> usize {
+        self.tally.newton_iterations
     }
 
     fn __repr__(&self) -> String {

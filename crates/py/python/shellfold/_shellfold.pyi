@@ -1,14 +1,22 @@
 """The native part of the shellfold package (pyo3). Hand-written stubs, checked against the
 module by ``python -m mypy.stubtest shellfold``."""
 
-from typing import Iterable, Optional, Sequence, Tuple, Union, final
+from typing import Callable, Iterable, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
 
 from . import Diagnostics, Energies
 
-__all__ = ["__version__", "SimulationError", "Material", "Sheet", "run_cli", "MATERIAL_PRESETS"]
+__all__ = [
+    "__version__",
+    "SimulationError",
+    "Material",
+    "Sheet",
+    "run_cli",
+    "fold_script",
+    "MATERIAL_PRESETS",
+]
 __version__: str
 MATERIAL_PRESETS: Tuple[str, ...]
 
@@ -150,5 +158,17 @@ class Sheet:
     @property
     def topology_version(self) -> int: ...
     def is_settled(self) -> bool: ...
+    @property
+    def n_steps(self) -> int: ...
+    @property
+    def n_newton_iterations(self) -> int: ...
 
 def run_cli(args: Sequence[str]) -> Tuple[int, str, str]: ...
+def fold_script(
+    path: str,
+    *,
+    fold_percent: float = 100.0,
+    size: Optional[float] = None,
+    fold_duration: float = 2.0,
+    poll: Optional[Callable[[], object]] = None,
+) -> Tuple[Sheet, Optional[BaseException]]: ...

@@ -1,0 +1,105 @@
+//! `fold_script`: a fold script or FOLD crease pattern loaded as `shellfold run` loads it and
+//! run in this process, returning the sheet in its final state (what `shellfold.sweep`
+//! measures). It runs the same steps through the same engine calls as the command line, so
+//! the final state is the command line's bit for bit.
+
+use std::ops::ControlFlow;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use pyo3::exceptions::PyBaseException;
+use pyo3::prelude::*;
+use shell_core::script::{apply, build, parse_script, pattern_script, PatternRun, ScriptEvent};
+use shell_core::{SimError, StepError};
+
+use crate::errors::{no_panic, value_error, SimulationError};
+use crate::sheet::{Sheet, Tally, SIGNAL_POLL};
+
+/// Whether `path` is read as a FOLD crease pattern (as the command line decides: by the
+/// `.fold` extension).
+fn is_pattern(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("fold"))
+}
+
+/// Loads the fold script or FOLD crease pattern at `path` as `shellfold run PATH` does (a
+/// pattern with `--fold-percent`, `--size` and `--fold-duration` set to `fold_percent`,
+/// `size` and `fold_duration`) and runs every step of it with the GIL released. Returns the
+/// sheet in its final state and None, or, when a step failed, the sheet in the last good
+/// state and the error: `SimulationError` when the simulation failed, `ValueError` when
+/// the step could not be carried out (the messages name the file, the step and the time,
+/// as the command line's do).
+///
+/// Raises `ValueError` when the input cannot be read or is malformed. Ctrl-C raises
+/// `KeyboardInterrupt`; `poll`, when given, is called (with the GIL) about every 0.1 s
+/// and an exception it raises stops the run and propagates.
+#[pyfunction]
+#[pyo3(signature = (path, *, fold_percent=100.0, size=None, fold_duration=2.0, poll=None))]
+pub fn fold_script(
+    py: Python<'_>,
+    path: PathBuf,
+    fold_percent: f64,
+    size: Option<f64>,
+    fold_duration: f64,
+    poll: Option<Py<PyAny>>,
+) -> PyResult<(Sheet, Option<Py<PyBaseException>>)> {
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(&path).map_err(|e| value_error(format!("{name}: {e}")))?;
+    let (script, mut sim) = if is_pattern(&path) {
+        let run = PatternRun {
+            size,
+            percent: fold_percent,
+            duration: fold_duration,
+            ..PatternRun::default()
+        };
+        pattern_script(&text, &name, &run).map_err(|e| value_error(e.to_string()))?
+    } else {
+        let script = parse_script(&text, &name).map_err(|e| value_error(e.to_string()))?;
+        let sim = build(&script).map_err(|e| value_error(format!("{name}: {e}")))?;
+        (script, sim)
+    };
+    let mut tally = Tally::default();
+    let mut stopped: Option<PyErr> = None;
+    let result = py.detach(|| {
+        no_panic(|| {
+            let mut last_poll = Instant::now();
+            apply(&script, &mut sim, |_, e| {
+                if let ScriptEvent::Stepped(d) = e {
+                    tally.record(d);
+                }
+                if last_poll.elapsed() < SIGNAL_POLL {
+                    return ControlFlow::Continue(());
+                }
+                last_poll = Instant::now();
+                let checked = Python::attach(|py| {
+                    py.check_signals()?;
+                    if let Some(f) = &poll {
+                        f.call0(py)?;
+                    }
+                    Ok::<(), PyErr>(())
+                });
+                match checked {
+                    Ok(()) => ControlFlow::Continue(()),
+                    Err(e) => {
+                        stopped = Some(e);
+                        ControlFlow::Break(())
+                    }
+                }
+            })
+        })
+    })?;
+    if let Some(e) = stopped {
+        return Err(e);
+    }
+    let failure = result.err().map(|(k, e)| {
+        let message = format!("{name}: step {}: {e} at t = {:.4} s", k + 1, sim.state().t);
+        let err = match e {
+            SimError::Step(
+                StepError::Diverged { .. } | StepError::Model(_) | StepError::Linear(_),
+            ) => SimulationError::new_err(message),
+            _ => value_error(message),
+        };
+        err.into_value(py)
+    });
+    Ok((Sheet::of_simulation(sim, script.solver.dt, tally), failure))
+}
