@@ -14,6 +14,16 @@ or run fold scripts in batch with the command line's outputs::
 
     shellfold.run_script("assets/valley-fold-in-half.toml", "out")
 
+or in this process, to measure the final state::
+
+    sheet, error = shellfold.fold_script("assets/valley-fold-in-half.toml")
+
+or over a grid of parameters, on a Dask cluster or a local process pool, into a table
+(``pip install shellfold[sweep]``)::
+
+    df = shellfold.sweep("assets/waterbomb-base.toml",
+                         grid={"fold_percent": [50, 100], "paper.material": ["kami", "cardstock"]})
+
 Every array a sheet returns is a copy (it does not change as the sheet moves on, and a fold
 that cuts the mesh makes it stale: compare ``sheet.topology_version``). Bad input raises
 ``ValueError`` (or ``TypeError`` for a wrong type or dtype), a simulation that fails raises
@@ -26,7 +36,7 @@ from __future__ import annotations
 import os
 import warnings
 from pathlib import Path
-from typing import List, TypedDict, Union
+from typing import Callable, List, NamedTuple, Optional, TypedDict, Union
 
 from ._shellfold import (
     MATERIAL_PRESETS,
@@ -35,7 +45,9 @@ from ._shellfold import (
     SimulationError,
     __version__,
 )
+from ._shellfold import fold_script as _fold_script
 from ._shellfold import run_cli as _run_cli
+from ._sweep import iter_sweep, measure, sweep
 
 __all__ = [
     "MATERIAL_PRESETS",
@@ -44,10 +56,14 @@ __all__ = [
     "Material",
     "Sheet",
     "SimulationError",
+    "ScriptRun",
     "__version__",
+    "fold_script",
+    "iter_sweep",
+    "measure",
     "run_script",
+    "sweep",
 ]
-
 
 
 class Energies(TypedDict):
@@ -99,6 +115,9 @@ def run_script(
     frames: int = 0,
     animation: bool = False,
     fps: float = 30.0,
+    fold_percent: Optional[float] = None,
+    size: Optional[float] = None,
+    fold_duration: Optional[float] = None,
 ) -> List[Path]:
     """Runs a fold script (or a FOLD crease pattern, or a directory of them) exactly as
     ``shellfold run PATH --out OUT`` does, writing the same files: ``OUT/<name>.mcap`` (the
@@ -110,6 +129,10 @@ def run_script(
     ``SimulationError`` when the simulation fails (the state before the failure is still
     written), with the command line's message. Without a graphics adapter the images are
     skipped with a ``RuntimeWarning`` and everything else is written.
+
+    FOLD patterns fold to ``fold_percent`` % of their angles (default 100) over
+    ``fold_duration`` seconds (default 2) on a sheet whose longer side is ``size`` metres:
+    the command line's ``--fold-percent``, ``--fold-duration`` and ``--size``.
     """
     if frames < 0:
         raise ValueError(f"frames = {frames} must be >= 0")
@@ -120,6 +143,13 @@ def run_script(
         args += ["--frames", str(int(frames))]
     if animation:
         args.append("--animation")
+    for flag, value in (
+        ("--fold-percent", fold_percent),
+        ("--size", size),
+        ("--fold-duration", fold_duration),
+    ):
+        if value is not None:
+            args.append(f"{flag}={float(value)!r}")
     args += ["--", os.fspath(path)]
     status, stdout, stderr = _run_cli(args)
     message = "\n".join(
@@ -141,3 +171,44 @@ def run_script(
         if line.startswith("  wrote "):
             written += [Path(p) for p in line[len("  wrote ") :].split(", ")]
     return written
+
+
+class ScriptRun(NamedTuple):
+    """What ``fold_script`` returns: the sheet in its final state (after a failure, the
+    last good state) and the error that stopped the script, or None."""
+
+    sheet: Sheet
+    error: Optional[Exception]
+
+
+def fold_script(
+    path: StrPath,
+    *,
+    fold_percent: float = 100.0,
+    size: Optional[float] = None,
+    fold_duration: float = 2.0,
+    poll: Optional[Callable[[], object]] = None,
+) -> ScriptRun:
+    """Runs a fold script (or a FOLD crease pattern) in this process as ``shellfold run
+    PATH`` runs it, bit for bit, and returns the sheet in its final state with every
+    ``Sheet`` accessor (energies, angles, positions, ``n_steps``, ``n_newton_iterations``)
+    and None; nothing is written. A FOLD pattern folds as ``run_script``'s
+    ``fold_percent``, ``size`` and ``fold_duration`` say.
+
+    When a step fails the sheet is in the last good state and the error is returned, not
+    raised: ``SimulationError`` when the simulation failed, ``ValueError`` when the step
+    could not be carried out (the command line's messages, naming the file, step and
+    time). An input that cannot be read or is malformed raises ``ValueError``. The GIL is
+    released meanwhile; Ctrl-C raises ``KeyboardInterrupt``, and ``poll``, when given, is
+    called about every 0.1 s: an exception it raises stops the run and propagates.
+    """
+    sheet, error = _fold_script(
+        os.fspath(path),
+        fold_percent=fold_percent,
+        size=size,
+        fold_duration=fold_duration,
+        poll=poll,
+    )
+    if error is not None and not isinstance(error, Exception):
+        raise error
+    return ScriptRun(sheet, error)
