@@ -36,3 +36,27 @@ def test_fold_in_half_example(repo: Path, tmp_path: Path) -> None:
     assert abs(angle[-1] - 150) < 3
     has_mpl = importlib.util.find_spec("matplotlib") is not None
     assert (tmp_path / "fold_in_half.png").is_file() == has_mpl
+
+
+def test_sweep_waterbomb_example(repo: Path, tmp_path: Path) -> None:
+    import pandas
+
+    example = repo / "examples" / "sweep_waterbomb.py"
+    r = subprocess.run(
+        [sys.executable, str(example), "--out", str(tmp_path), "--local", "2",
+         "--edge-length", "0.05", "--percents", "50", "100", "--materials", "kami",
+         "cardstock", "--no-progress"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert r.returncode == 0, r.stderr
+    assert "4 points in" in r.stdout
+    df = pandas.read_parquet(tmp_path / "sweep_waterbomb.parquet")
+    assert list(df["fold_percent"]) == [50.0, 50.0, 100.0, 100.0]
+    assert list(df["paper.material"]) == ["kami", "cardstock"] * 2
+    assert list(df["status"]) == ["ok"] * 4
+    # The waterbomb folds to its targets at 100 %: the crease error is small there.
+    assert (df["crease_error_max"][df["fold_percent"] == 100] < 1.0).all()
+    has_mpl = importlib.util.find_spec("matplotlib") is not None
+    assert (tmp_path / "sweep_waterbomb.png").is_file() == has_mpl

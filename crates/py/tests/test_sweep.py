@@ -348,12 +348,29 @@ def test_a_fold_pattern_base(tmp_path: Path) -> None:
     assert df["command"][0] == (
         f"shellfold run {pattern} --fold-percent 50.0 --fold-duration 0.5 --out OUT"
     )
-    out = tmp_path / "cli"
+    assert df["energy_total"][0] != df["energy_total"][1]
+    # With outputs the point also runs through `shellfold run`, its options included.
+    out = tmp_path / "sweep"
+    written = shellfold.sweep(
+        pattern, grid, workers=1, outputs=["fold", "mcap"], out_dir=out, progress=False
+    )
+    pandas.testing.assert_frame_equal(
+        written.drop(columns=["wall_s", "input", "command", "fold", "mcap"]),
+        df.drop(columns=["wall_s", "input", "command"]),
+    )
+    point = out / "inputs" / "point-0000.fold"
+    assert written["command"][0] == (
+        f"shellfold run {point} --fold-percent 50.0 --fold-duration 0.5 --out {out}"
+    )
+    assert Path(written["mcap"][0]).is_file()
+    cli = tmp_path / "cli"
     status, stdout, stderr = run_cli(
-        ["run", "--no-png", "--fold-percent", "50", "--fold-duration", "0.5", "--out", str(out),
+        ["run", "--no-png", "--fold-percent", "50", "--fold-duration", "0.5", "--out", str(cli),
          str(pattern)]
     )
     assert status == 0, stderr
     assert cli_steps(stdout) == df["steps"][0]
+    frame = read_json(cli / "square.fold")["file_frames"][0]
+    assert read_json(Path(written["fold"][0]))["file_frames"][0] == frame
     bad = shellfold.sweep(pattern, {"paper.material": ["kami"]}, workers=1, progress=False)
     assert bad["status"][0] == "bad input" and "takes only" in bad["message"][0]

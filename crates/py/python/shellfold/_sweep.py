@@ -454,20 +454,12 @@ def _dumps_builder(f: Callable[..., Sheet]) -> bytes:
     return data
 
 
-def _write_outputs(task: _Task, row: Row, input_path: Path, options: List[str]) -> None:
-    """Runs the point's input through ``shellfold run`` into the output directory and puts
-    the paths of the requested files into the row."""
+def _write_outputs(task: _Task, row: Row, input_path: Path, options: Dict[str, float]) -> None:
+    """Runs the point's input through ``shellfold run`` (with a pattern's ``options``) into
+    the output directory and puts the paths of the requested files into the row."""
     from . import run_script
 
     assert task.out_dir is not None
-    fold_percent = size = fold_duration = None
-    for flag, value in zip(options[::2], options[1::2]):
-        if flag == "--fold-percent":
-            fold_percent = float(value)
-        elif flag == "--size":
-            size = float(value)
-        elif flag == "--fold-duration":
-            fold_duration = float(value)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
@@ -475,9 +467,9 @@ def _write_outputs(task: _Task, row: Row, input_path: Path, options: List[str]) 
                 input_path,
                 task.out_dir,
                 png="png" in task.outputs,
-                fold_percent=fold_percent,
-                size=size,
-                fold_duration=fold_duration,
+                fold_percent=options.get("fold_percent"),
+                size=options.get("size"),
+                fold_duration=options.get("fold_duration"),
             )
         except (SimulationError, ValueError):
             # The state before a failure is written all the same, under the usual names.
@@ -529,14 +521,14 @@ def _run_file(task: _Task, row: Row, where: Path, poll: Callable[[], None]) -> N
     """Runs a script or pattern point: writes its input under ``where/inputs``, runs it in
     this process and, when outputs are asked for, through ``shellfold run``."""
     name = f"point-{task.index:04d}"
+    # A pattern's `shellfold run` options, as keyword arguments and as flags.
+    kwargs: Dict[str, float] = {}
     options: List[str] = []
     if task.kind == "script":
         text = to_toml(point_script(_load_script(task.text, task.base), task.params))
         row["script"] = text
         file_name = f"{name}.toml"
-        kwargs: Dict[str, Any] = {}
     else:
-        kwargs = {}
         for key, value in task.params.items():
             if key not in _PATTERN_OPTIONS:
                 raise ValueError(
@@ -571,7 +563,7 @@ def _run_file(task: _Task, row: Row, where: Path, poll: Callable[[], None]) -> N
         row["status"] = _status_of(error)
         row["message"] = _message_of(error).replace(str(path), shown)
     if task.outputs and row["status"] != "bad input":
-        _write_outputs(task, row, path, options)
+        _write_outputs(task, row, path, kwargs)
 
 
 # --- running the points -----------------------------------------------------------------
@@ -715,8 +707,9 @@ def iter_sweep(
     workers: Optional[int] = None,
 ) -> Generator[Row, None, None]:
     """The rows of a sweep as its points finish (in the order they finish), as ``sweep``
-    runs them. Closing the iterator early (``break``, an exception, Ctrl-C) cancels the
-    points that have not finished."""
+    runs them (see there), as dicts: neither pandas nor tqdm is needed. Closing the
+    generator before the end (``close()``, or a ``contextlib.closing`` block left early)
+    cancels the points that have not finished; so does Ctrl-C while it waits."""
     outputs = tuple(outputs)
     for kind in outputs:
         if kind not in OUTPUTS:
