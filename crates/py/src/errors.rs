@@ -18,16 +18,21 @@ pyo3::create_exception!(
 /// The Python exception for an engine error, with the engine's message (the one the CLI
 /// prints, which names the crease, the point or the time of the failure).
 pub(crate) fn sim_error(e: &SimError) -> PyErr {
+    sim_error_with(e, e.to_string())
+}
+
+/// The Python exception for an engine error, with `message` (the error's own, with context).
+pub(crate) fn sim_error_with(e: &SimError, message: String) -> PyErr {
     match e {
         SimError::Step(StepError::Diverged { .. } | StepError::Model(_) | StepError::Linear(_)) => {
-            SimulationError::new_err(e.to_string())
+            SimulationError::new_err(message)
         }
-        SimError::Interrupted => PyKeyboardInterrupt::new_err("interrupted"),
+        SimError::Interrupted => PyKeyboardInterrupt::new_err(message),
         SimError::Surgery { .. }
         | SimError::Vertex { .. }
         | SimError::Invalid(_)
         | SimError::Model(_)
-        | SimError::Step(StepError::Invalid(_)) => PyValueError::new_err(e.to_string()),
+        | SimError::Step(StepError::Invalid(_)) => PyValueError::new_err(message),
     }
 }
 

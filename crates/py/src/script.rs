@@ -10,9 +10,8 @@ use std::time::Instant;
 use pyo3::exceptions::PyBaseException;
 use pyo3::prelude::*;
 use shell_core::script::{apply, build, parse_script, pattern_script, PatternRun, ScriptEvent};
-use shell_core::{SimError, StepError};
 
-use crate::errors::{no_panic, value_error, SimulationError};
+use crate::errors::{no_panic, sim_error_with, value_error};
 use crate::sheet::{Sheet, Tally, SIGNAL_POLL};
 
 /// Whether `path` is read as a FOLD crease pattern (as the command line decides: by the
@@ -93,13 +92,7 @@ pub fn fold_script(
     }
     let failure = result.err().map(|(k, e)| {
         let message = format!("{name}: step {}: {e} at t = {:.4} s", k + 1, sim.state().t);
-        let err = match e {
-            SimError::Step(
-                StepError::Diverged { .. } | StepError::Model(_) | StepError::Linear(_),
-            ) => SimulationError::new_err(message),
-            _ => value_error(message),
-        };
-        err.into_value(py)
+        sim_error_with(&e, message).into_value(py)
     });
     Ok((Sheet::of_simulation(sim, script.solver.dt, tally), failure))
 }
