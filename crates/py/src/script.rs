@@ -4,22 +4,15 @@
 //! the final state is the command line's bit for bit.
 
 use std::ops::ControlFlow;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use pyo3::exceptions::PyBaseException;
 use pyo3::prelude::*;
-use shell_core::script::{apply, build, parse_script, pattern_script, PatternRun, ScriptEvent};
+use shell_core::script::{apply, load_input, Input, PatternRun, ScriptEvent};
 
 use crate::errors::{no_panic, sim_error_with, value_error};
 use crate::sheet::{Sheet, Tally, SIGNAL_POLL};
-
-/// Whether `path` is read as a FOLD crease pattern (as the command line decides: by the
-/// `.fold` extension).
-fn is_pattern(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("fold"))
-}
 
 /// Loads the fold script or FOLD crease pattern at `path` as `shellfold run PATH` does (a
 /// pattern with `--fold-percent`, `--size` and `--fold-duration` set to `fold_percent`,
@@ -42,21 +35,18 @@ pub fn fold_script(
     fold_duration: f64,
     poll: Option<Py<PyAny>>,
 ) -> PyResult<(Sheet, Option<Py<PyBaseException>>)> {
-    let name = path.display().to_string();
-    let text = std::fs::read_to_string(&path).map_err(|e| value_error(format!("{name}: {e}")))?;
-    let (script, mut sim) = if is_pattern(&path) {
-        let run = PatternRun {
-            size,
-            percent: fold_percent,
-            duration: fold_duration,
-            ..PatternRun::default()
-        };
-        pattern_script(&text, &name, &run).map_err(|e| value_error(e.to_string()))?
-    } else {
-        let script = parse_script(&text, &name).map_err(|e| value_error(e.to_string()))?;
-        let sim = build(&script).map_err(|e| value_error(format!("{name}: {e}")))?;
-        (script, sim)
+    let run = PatternRun {
+        size,
+        percent: fold_percent,
+        duration: fold_duration,
+        ..PatternRun::default()
     };
+    let Input {
+        name,
+        script,
+        mut sim,
+        ..
+    } = load_input(&path, &run).map_err(value_error)?;
     let mut tally = Tally::default();
     let mut stopped: Option<PyErr> = None;
     let result = py.detach(|| {

@@ -12,7 +12,7 @@ pub mod sheet;
 
 use std::path::Path;
 
-use shell_core::script::{build, cut_all_folds, parse_script, pattern_script, PatternRun, Script};
+use shell_core::script::{self, cut_all_folds, PatternRun, Script};
 use shell_core::Simulation;
 
 use crate::view::{read_view, ViewSpec};
@@ -46,39 +46,23 @@ pub(crate) fn load_and_cut(path: &Path) -> Result<(Loaded, usize), CliError> {
     Ok((l, n))
 }
 
-/// True for a FOLD crease pattern (by extension).
-pub(crate) fn is_pattern(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("fold"))
-}
-
 /// Reads, checks and builds a script, or a FOLD crease pattern folded as `pattern` says
 /// (the default [`PatternRun`] when `None`).
 pub(crate) fn load_input(path: &Path, pattern: Option<&PatternRun>) -> Result<Loaded, CliError> {
-    let name = path.display().to_string();
-    let text =
-        std::fs::read_to_string(path).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
-    if is_pattern(path) {
-        let run = pattern.cloned().unwrap_or_default();
-        let (script, sim) =
-            pattern_script(&text, &name, &run).map_err(|e| CliError::bad_input(e.to_string()))?;
-        return Ok(Loaded {
-            name,
-            text,
-            script,
-            view: ViewSpec::default(),
-            sim,
-        });
-    }
-    let script = parse_script(&text, &name).map_err(|e| CliError::bad_input(e.to_string()))?;
-    let json = name.to_ascii_lowercase().ends_with(".json");
-    let view = read_view(&script.view, &text, &name, json).map_err(CliError::bad_input)?;
-    let sim = build(&script).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
+    let input = script::load_input(path, &pattern.cloned().unwrap_or_default())
+        .map_err(CliError::bad_input)?;
+    let view = if input.pattern {
+        ViewSpec::default()
+    } else {
+        let json = input.name.to_ascii_lowercase().ends_with(".json");
+        read_view(&input.script.view, &input.text, &input.name, json)
+            .map_err(CliError::bad_input)?
+    };
     Ok(Loaded {
-        name,
-        text,
-        script,
+        name: input.name,
+        text: input.text,
+        script: input.script,
         view,
-        sim,
+        sim: input.sim,
     })
 }

@@ -3,6 +3,7 @@
 //! script to a [`crate::Simulation`] — a loop over its calls that the CLI and Python share.
 
 mod apply;
+mod input;
 mod parse;
 mod pattern;
 mod types;
@@ -11,6 +12,7 @@ pub use apply::{
     apply, build, cut_all_folds, fold_lines, pin_points, pin_region, pin_segment, run_for,
     ScriptEvent,
 };
+pub use input::{is_pattern, load_input, Input};
 pub use parse::{parse_script, resolve, ScriptError};
 pub use pattern::{pattern_script, PatternRun};
 pub use types::{
