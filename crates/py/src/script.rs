@@ -5,14 +5,13 @@
 
 use std::ops::ControlFlow;
 use std::path::PathBuf;
-use std::time::Instant;
 
 use pyo3::exceptions::PyBaseException;
 use pyo3::prelude::*;
 use shell_core::script::{apply, load_input, Input, PatternRun, ScriptEvent};
 
 use crate::errors::{no_panic, sim_error_with, value_error};
-use crate::sheet::{Sheet, Tally, SIGNAL_POLL};
+use crate::sheet::{Sheet, SignalPoll, Tally};
 
 /// Loads the fold script or FOLD crease pattern at `path` as `shellfold run PATH` does (a
 /// pattern with `--fold-percent`, `--size` and `--fold-duration` set to `fold_percent`,
@@ -48,36 +47,21 @@ pub fn fold_script(
         ..
     } = load_input(&path, &run).map_err(value_error)?;
     let mut tally = Tally::default();
-    let mut stopped: Option<PyErr> = None;
+    let mut signals = SignalPoll::with_callback(poll);
     let result = py.detach(|| {
         no_panic(|| {
-            let mut last_poll = Instant::now();
             apply(&script, &mut sim, |_, e| {
                 if let ScriptEvent::Stepped(d) = e {
                     tally.record(d);
                 }
-                if last_poll.elapsed() < SIGNAL_POLL {
-                    return ControlFlow::Continue(());
-                }
-                last_poll = Instant::now();
-                let checked = Python::attach(|py| {
-                    py.check_signals()?;
-                    if let Some(f) = &poll {
-                        f.call0(py)?;
-                    }
-                    Ok::<(), PyErr>(())
-                });
-                match checked {
+                match signals.poll() {
                     Ok(()) => ControlFlow::Continue(()),
-                    Err(e) => {
-                        stopped = Some(e);
-                        ControlFlow::Break(())
-                    }
+                    Err(_) => ControlFlow::Break(()),
                 }
             })
         })
     })?;
-    if let Some(e) = stopped {
+    if let Some(e) = signals.err {
         return Err(e);
     }
     let failure = result.err().map(|(k, e)| {

@@ -23,7 +23,7 @@ use crate::errors::{no_panic, sim_error, value_error};
 use crate::material::Material;
 
 /// How often long loops look for Ctrl-C.
-pub(crate) const SIGNAL_POLL: Duration = Duration::from_millis(100);
+const SIGNAL_POLL: Duration = Duration::from_millis(100);
 
 /// The longest a `settle()` without a duration runs beyond the end of the running folds (s):
 /// a script's default settle duration.
@@ -79,25 +79,44 @@ impl From<LoopError> for PyErr {
     }
 }
 
-/// Polls for signals (Ctrl-C) from a loop that runs without the GIL.
-struct SignalPoll {
+/// Polls for signals (Ctrl-C), and optionally a Python callback, from a loop that runs
+/// without the GIL, every [`SIGNAL_POLL`].
+pub(crate) struct SignalPoll {
     last: Instant,
-    err: Option<PyErr>,
+    /// The exception a signal handler or the callback raised.
+    pub(crate) err: Option<PyErr>,
+    callback: Option<Py<PyAny>>,
 }
 
 impl SignalPoll {
     fn new() -> SignalPoll {
+        SignalPoll::with_callback(None)
+    }
+
+    /// A poll that also calls `callback` (with the GIL); an exception it raises stops the
+    /// loop like a signal.
+    pub(crate) fn with_callback(callback: Option<Py<PyAny>>) -> SignalPoll {
         SignalPoll {
             last: Instant::now(),
             err: None,
+            callback,
         }
     }
 
-    /// `Err(Interrupted)` once a signal handler raised (the error is kept in `err`).
-    fn poll(&mut self) -> Result<(), SimError> {
+    /// `Err(Interrupted)` once a signal handler or the callback raised (the exception is
+    /// kept in `err`).
+    pub(crate) fn poll(&mut self) -> Result<(), SimError> {
         if self.last.elapsed() >= SIGNAL_POLL {
             self.last = Instant::now();
-            if let Err(e) = Python::attach(|py| py.check_signals()) {
+            let callback = &self.callback;
+            let checked = Python::attach(|py| {
+                py.check_signals()?;
+                match callback {
+                    Some(f) => f.call0(py).map(drop),
+                    None => Ok(()),
+                }
+            });
+            if let Err(e) = checked {
                 self.err = Some(e);
                 return Err(SimError::Interrupted);
             }
