@@ -764,6 +764,7 @@ impl Sheet {
         e.set_item("total", s.total_energy())?;
         d.set_item("energy", e)?;
         d.set_item("assembly_seconds", s.assembly_seconds)?;
+        d.set_item("line_search_seconds", s.line_search_seconds)?;
         d.set_item("factor_seconds", s.factor_seconds)?;
         d.set_item("solve_seconds", s.solve_seconds)?;
         Ok(Some(d))

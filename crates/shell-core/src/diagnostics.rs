@@ -31,8 +31,10 @@ pub struct StepDiagnostics {
     pub energy: EnergyBreakdown,
     /// Kinetic energy at the end (J).
     pub kinetic: f64,
-    /// Seconds in assembly (energy, gradient, Hessian).
+    /// Seconds in assembly (energy, gradient, Hessian) at the start of Newton iterations.
     pub assembly_seconds: f64,
+    /// Seconds evaluating the potential at line-search trial points.
+    pub line_search_seconds: f64,
     /// Seconds in numeric factorisation.
     pub factor_seconds: f64,
     /// Seconds in triangular solves and CG.

@@ -25,10 +25,12 @@ use crate::assembly::{sym_matvec, Pattern};
 /// How the linear systems are solved.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct LinearOptions {
-    /// Reuse the last numeric factorisation as a CG preconditioner while it pays: CG gives
-    /// up (and the matrix is refactored) after as many iterations as cost about half a
-    /// factorisation, estimated from the factor's size (not from timings, so results are
-    /// the same on every machine).
+    /// Reuse the last numeric factorisation as a CG preconditioner: CG gives up (and the
+    /// matrix is refactored) after as many iterations as cost about half a factorisation,
+    /// estimated from the factor's size (not from timings, so results are the same on every
+    /// machine). Off by default: on the folds measured in docs/solver.md the matrix changes
+    /// too much between Newton iterations, CG spends what the skipped factorisations saved,
+    /// and steps take longer with it.
     pub reuse_factorization: bool,
     /// CG iterations allowed before giving up on the old factor and refactoring.
     pub max_cg_iterations: usize,
@@ -40,7 +42,7 @@ pub struct LinearOptions {
 impl Default for LinearOptions {
     fn default() -> Self {
         LinearOptions {
-            reuse_factorization: true,
+            reuse_factorization: false,
             max_cg_iterations: 20,
             cg_tolerance: 1e-3,
         }

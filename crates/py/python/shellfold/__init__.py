@@ -94,6 +94,7 @@ class Diagnostics(TypedDict):
     residual: float
     energy: Energies
     assembly_seconds: float
+    line_search_seconds: float
     factor_seconds: float
     solve_seconds: float
 

@@ -55,8 +55,10 @@ pub struct NewtonReport {
     pub energy: EnergyBreakdown,
     /// Largest |∇Φ_i| / m_i over free vertices at the last assembly (m/s²).
     pub residual: f64,
-    /// Seconds in assembly.
+    /// Seconds assembling gradients and Hessians (the start of each iteration).
     pub assembly_seconds: f64,
+    /// Seconds evaluating the potential at line-search trial points.
+    pub line_search_seconds: f64,
 }
 
 /// Buffers of the Newton loop, sized for one pattern.
@@ -306,9 +308,6 @@ pub(crate) fn minimize(
             }
             return Err(NewtonFailure::LineSearch { iteration: it + 1 });
         };
-        if set.hessian == HessianChoice::Adaptive && alpha < 1.0 {
-            projected = true;
-        }
         x.copy_from_slice(&buf.trial);
         // Only a small full Newton step means convergence; a short step after backtracking
         // only means the model is strongly nonlinear here.
@@ -432,7 +431,7 @@ impl LineSearch {
                 .eval(&buf.trial, Eval::Gradient, &mut NullSink)
                 .map(|e| e.total())
                 .unwrap_or(f64::INFINITY);
-            rep.assembly_seconds += t1.elapsed().as_secs_f64();
+            rep.line_search_seconds += t1.elapsed().as_secs_f64();
             let phi_trial = e_trial
                 + quadratic(
                     p.objective,

@@ -112,7 +112,7 @@ pub struct SolverParams {
     pub blowup_factor: f64,
     /// Which element Hessians Newton uses: [`HessianChoice::Adaptive`] (the default) takes
     /// the exact Hessian and switches to the projected (positive-semidefinite) one for the
-    /// rest of a sub-step once an iteration needed a diagonal shift or backtracked.
+    /// rest of a sub-step once an iteration needed a diagonal shift.
     pub hessian: HessianChoice,
     /// The linear solver.
     pub linear: LinearOptions,
@@ -125,8 +125,11 @@ pub enum HessianChoice {
     /// need regularisation; [`Hessian::Projected`] is robust far from equilibrium and
     /// converges linearly where hinges stay far from their rest angle.
     Fixed(Hessian),
-    /// Exact until an iteration needs a diagonal shift or a backtrack, then projected for the
-    /// rest of the sub-step.
+    /// Exact until an iteration needs a diagonal shift (the matrix was indefinite), then
+    /// projected for the rest of the sub-step. A backtrack alone keeps the exact Hessian: it
+    /// means the step went past the quadratic model's range, which the projected Hessian
+    /// does not widen, and projecting turns Newton's convergence linear where hinges are
+    /// far from their rest angles (measured in docs/solver.md).
     #[default]
     Adaptive,
 }

@@ -201,6 +201,7 @@ pub fn step_with(
                 diag.newton_iterations += rep.iterations;
                 diag.line_search_steps += rep.backtracks;
                 diag.assembly_seconds += rep.assembly_seconds;
+                diag.line_search_seconds += rep.line_search_seconds;
                 if params.adaptive && rep.iterations <= 4 {
                     h = (2.0 * h).min(dt);
                 }

@@ -13,7 +13,7 @@ pub struct Input {
     pub name: String,
     /// Its text.
     pub text: String,
-    /// True for a FOLD crease pattern (its script is [`pattern_script`]'s).
+    /// True for a crease pattern, FOLD or SVG (its script is [`pattern_script`]'s).
     pub pattern: bool,
     /// The script (a pattern's: fold every crease together, then settle).
     pub script: Script,
@@ -21,13 +21,32 @@ pub struct Input {
     pub sim: Simulation,
 }
 
-/// True for a FOLD crease pattern: a `.fold` extension, in any case.
+/// True for a crease pattern: a `.fold` or `.svg` extension, in any case.
 pub fn is_pattern(path: &Path) -> bool {
     path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("fold"))
+        .is_some_and(|e| e.eq_ignore_ascii_case("fold") || is_svg_ext(e))
 }
 
-/// Reads `path`: a FOLD crease pattern folded as `pattern` says, or a fold script.
+fn is_svg_ext(e: &std::ffi::OsStr) -> bool {
+    e.eq_ignore_ascii_case("svg")
+}
+
+/// The FOLD text of a crease pattern file's `text`: itself for FOLD, the converted
+/// document for SVG ([`fold_mesh::svg`]).
+///
+/// # Errors
+/// The SVG reader's message, naming the file and line.
+pub fn pattern_fold_text(path: &Path, text: &str) -> Result<String, String> {
+    if !path.extension().is_some_and(is_svg_ext) {
+        return Ok(text.to_string());
+    }
+    let doc = fold_mesh::svg::svg_to_fold(text, &fold_mesh::svg::SvgOptions::default())
+        .map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(doc.to_string())
+}
+
+/// Reads `path`: a crease pattern (FOLD or SVG) folded as `pattern` says, or a fold
+/// script.
 ///
 /// # Errors
 /// A message naming the file (and, from the parser, the line and step) when it cannot be
@@ -37,7 +56,8 @@ pub fn load_input(path: &Path, pattern: &PatternRun) -> Result<Input, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: {e}"))?;
     let is_pattern = is_pattern(path);
     let (script, sim) = if is_pattern {
-        pattern_script(&text, &name, pattern).map_err(|e| e.to_string())?
+        let fold = pattern_fold_text(path, &text)?;
+        pattern_script(&fold, &name, pattern).map_err(|e| e.to_string())?
     } else {
         let script = parse_script(&text, &name).map_err(|e| e.to_string())?;
         let sim = build(&script).map_err(|e| format!("{name}: {e}"))?;

@@ -12,7 +12,7 @@ pub use apply::{
     apply, build, cut_all_folds, fold_lines, pin_points, pin_region, pin_segment, run_for,
     ScriptEvent,
 };
-pub use input::{is_pattern, load_input, Input};
+pub use input::{is_pattern, load_input, pattern_fold_text, Input};
 pub use parse::{parse_script, resolve, ScriptError};
 pub use pattern::{pattern_script, PatternRun};
 pub use types::{
