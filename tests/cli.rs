@@ -642,3 +642,93 @@ fn crease_draws_the_pattern_as_a_diagram() {
     assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT);
     assert!(err.contains("--out") || err.contains("--png"), "{err}");
 }
+
+#[test]
+fn an_svg_crease_pattern_runs_and_inspects_like_its_fold_file() {
+    // Origami Simulator's bird base and crane, as drawn and as its own FOLD exports: as many
+    // vertices, edges and creases of each assignment.
+    let counts = |out: &str| -> Vec<String> {
+        out.lines()
+            .filter(|l| l.contains("vertices ") || l.contains("creases:"))
+            .map(|l| l.split(" (source").next().unwrap_or(l).trim().to_string())
+            .collect()
+    };
+    for name in ["bird-base", "traditional-crane"] {
+        let (code, svg_out, err) = run(&[
+            "inspect",
+            patterns().join(format!("{name}.svg")).to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        assert!(svg_out.contains("mesh valid: yes"), "{svg_out}");
+        let (code, fold_out, err) = run(&[
+            "inspect",
+            patterns().join(format!("{name}.fold")).to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        assert_eq!(counts(&svg_out), counts(&fold_out), "{name}");
+        assert_eq!(counts(&svg_out).len(), 2, "{svg_out}");
+    }
+
+    // A valley at half opacity folds to 90°.
+    let dir = temp("svg");
+    let one = dir.join("one-valley.svg");
+    std::fs::write(
+        &one,
+        r##"<svg xmlns="http://www.w3.org/2000/svg">
+<rect x="0" y="0" width="200" height="100" fill="none" stroke="#000000"/>
+<line x1="100" y1="0" x2="100" y2="100" stroke="#0000ff" stroke-opacity="0.5"/>
+</svg>"##,
+    )
+    .unwrap();
+    let out_dir = dir.join("out");
+    let (code, out, err) = run(&[
+        "run",
+        one.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+        "--no-png",
+        "--size",
+        "0.2",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("one-valley.svg: ok"), "{out}");
+    let (_, edges) = common::read_result(&out_dir.join("one-valley.fold"));
+    let v: Vec<(f64, f64)> = common::creases(&edges)
+        .map(|e| (e.target, e.measured))
+        .collect();
+    assert!(!v.is_empty());
+    for (t, m) in v {
+        assert_eq!(t, 90.0);
+        assert!((m - 90.0).abs() < 0.1, "{m}° for 90°");
+    }
+
+    // A stroke outside the conventions: exit 2 naming the file, line and element, and
+    // nothing written.
+    let bad = dir.join("bad.svg");
+    std::fs::write(
+        &bad,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\">\n<rect x=\"0\" y=\"0\" width=\"1\" height=\"1\" stroke=\"black\"/>\n<line x1=\"0\" y1=\"0\" x2=\"1\" y2=\"1\" stroke=\"orange\"/>\n</svg>\n",
+    )
+    .unwrap();
+    let bad_out = dir.join("bad-out");
+    let (code, _, err) = run(&[
+        "run",
+        bad.to_str().unwrap(),
+        "--out",
+        bad_out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT, "{err}");
+    assert!(
+        err.contains("bad.svg")
+            && err.contains("line 3, <line>")
+            && err.contains("outside the conventions"),
+        "{err}"
+    );
+    assert!(
+        !bad_out.exists() || std::fs::read_dir(&bad_out).unwrap().next().is_none(),
+        "something was written"
+    );
+    let (code, _, err) = run(&["inspect", bad.to_str().unwrap()]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT, "{err}");
+    assert!(err.contains("line 3"), "{err}");
+}

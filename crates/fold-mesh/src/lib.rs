@@ -14,6 +14,8 @@
 //! - [`Mesh::validate`] checks every invariant; tests run it after each operation.
 //! - [`Mesh::hinges`]: the interior edges with their faces, for the bending energy.
 //! - [`fold_format`]: FOLD 1.x import and export.
+//! - [`svg`] (feature `svg`, on by default): SVG crease patterns in Origami Simulator's
+//!   conventions, read into FOLD documents.
 //! - [`fuzz`]: fold sequences decoded from bytes, with the invariants checked, for fuzzing.
 
 #![warn(missing_docs)]
@@ -29,6 +31,8 @@ mod kind;
 mod mesh;
 mod ops;
 mod sheet;
+#[cfg(feature = "svg")]
+pub mod svg;
 mod transfer;
 mod triangulate;
 mod validate;

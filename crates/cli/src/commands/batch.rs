@@ -12,8 +12,8 @@ use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use super::job::{run_job, stem_of, JobOptions, Outcome};
 use crate::CliError;
 
-/// The inputs named on the command line, directories expanded to their scripts and FOLD
-/// patterns (`*.toml`, `*.json`, `*.fold`, sorted by name, not recursive).
+/// The inputs named on the command line, directories expanded to their scripts and crease
+/// patterns (`*.toml`, `*.json`, `*.fold`, `*.svg`, sorted by name, not recursive).
 ///
 /// # Errors
 /// Bad input for a missing path, an empty directory or two inputs that would write the same
@@ -29,7 +29,7 @@ pub(crate) fn expand(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
                 .filter(|f| {
                     f.is_file()
                         && f.extension().is_some_and(|x| {
-                            ["toml", "json", "fold"]
+                            ["toml", "json", "fold", "svg"]
                                 .iter()
                                 .any(|k| x.eq_ignore_ascii_case(k))
                         })
@@ -37,7 +37,7 @@ pub(crate) fn expand(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
                 .collect();
             if found.is_empty() {
                 return Err(CliError::bad_input(format!(
-                    "{}: no fold scripts (.toml, .json) or FOLD patterns (.fold) in this directory",
+                    "{}: no fold scripts (.toml, .json) or crease patterns (.fold, .svg) in this directory",
                     p.display()
                 )));
             }

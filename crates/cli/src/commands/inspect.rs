@@ -1,4 +1,4 @@
-//! `shellfold inspect FILE.fold`: read a crease pattern and report what it became.
+//! `shellfold inspect FILE.fold|FILE.svg`: read a crease pattern and report what it became.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -10,7 +10,7 @@ use crate::CliError;
 /// Arguments of `inspect`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// A FOLD 1.x file (crease pattern).
+    /// A crease pattern: FOLD 1.x, or SVG in Origami Simulator's colour conventions.
     pub file: PathBuf,
 }
 
@@ -19,8 +19,13 @@ pub struct Args {
 /// # Errors
 /// [`CliError`] (bad input) naming the file and what is wrong in it.
 pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
-    let pat = fold_format::read_fold_file(&args.file)
-        .map_err(|e| CliError::bad_input(format!("{}: {e}", args.file.display())))?;
+    let name = args.file.display();
+    let text = std::fs::read_to_string(&args.file)
+        .map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
+    let fold =
+        shell_core::script::pattern_fold_text(&args.file, &text).map_err(CliError::bad_input)?;
+    let pat =
+        fold_format::read_fold(&fold).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
     let m = &pat.mesh;
     let mut counts = [0usize; 4];
     let (mut boundary, mut plain) = (0, 0);

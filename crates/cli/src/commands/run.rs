@@ -16,7 +16,8 @@ use crate::CliError;
 /// Arguments of `run`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Fold scripts (.toml, .json), FOLD crease patterns (.fold), or directories of them.
+    /// Fold scripts (.toml, .json), crease patterns (FOLD .fold, or SVG .svg in Origami
+    /// Simulator's colour conventions), or directories of them.
     #[arg(required = true, num_args = 1..)]
     pub inputs: Vec<PathBuf>,
     /// Output directory (created if missing).

@@ -1,7 +1,9 @@
-//! fold-mesh's integration tests, in one binary: FOLD import and export, the primitives, and
-//! the random insertion properties, and the fuzz target's body on random and corpus inputs.
+//! fold-mesh's integration tests, in one binary: FOLD import and export, SVG crease patterns,
+//! the primitives, the random insertion properties, and the fuzz target's body on random and
+//! corpus inputs.
 
 mod fold_format;
 mod fuzz_inputs;
 mod insert_props;
 mod primitives;
+mod svg;
