@@ -325,6 +325,11 @@ fn every_script_error_names_its_place_exits_2_and_writes_nothing() {
             &["key.toml:5:", "colour"],
         ),
         (
+            "path.toml",
+            format!("{PAPER}\n[solver]\nmax_angle_step = -1\n"),
+            &["path.toml:6:", "max_angle_step -1"],
+        ),
+        (
             "syntax.json",
             "{ \"paper\": { \"width\": 0.1, \"height\": 0.1 }, \"step\": [ { \"op\": \"fold\" ] }"
                 .to_string(),

@@ -12,7 +12,9 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use shell_core::script::{pin_points, pin_region, pin_segment, resolve, run_for, Point};
+use shell_core::script::{
+    pattern_script, pin_points, pin_region, pin_segment, resolve, run_for, PatternRun, Point,
+};
 use shell_core::{
     AngleParam, CreaseLine, Integrator, ModelOptions, Ramp, SimError, Simulation, SolverParams,
     StepDiagnostics, Vec3,
@@ -233,6 +235,8 @@ struct SolverArgs<'a> {
     gravity: bool,
     mass_damping: f64,
     stiffness_damping: f64,
+    /// Path following: the largest rest-angle change per sub-step (degrees).
+    max_angle_step: Option<f64>,
 }
 
 /// A fold's creases from `(from, to, angle)` triples.
@@ -251,6 +255,7 @@ impl Sheet {
             SolverParams::new(Integrator::from_name(s.integrator).map_err(value_error)?);
         params.damping.mass = s.mass_damping;
         params.damping.stiffness = s.stiffness_damping;
+        params.max_angle_step = s.max_angle_step.map(f64::to_radians);
         let sim = Simulation::new(mesh, material, opts, params).map_err(|e| sim_error(&e))?;
         Ok(Sheet::of_simulation(sim, dt, Tally::default()))
     }
@@ -428,6 +433,7 @@ impl Sheet {
             gravity,
             mass_damping,
             stiffness_damping,
+            max_angle_step: None,
         };
         Sheet::build(mesh, material_of(material)?, &s)
     }
@@ -456,8 +462,68 @@ impl Sheet {
             gravity,
             mass_damping,
             stiffness_damping,
+            max_angle_step: None,
         };
         Sheet::build(mesh, material_of(material)?, &s)
+    }
+
+    /// A crease pattern, FOLD (`.fold`) or SVG in Origami Simulator's conventions
+    /// (`.svg`), as a flat sheet on the pattern's own triangulation with its creases cut but
+    /// not folded (`fold_pattern` folds them). `size`: the longer side in metres (default
+    /// from the file's unit, else 0.2 m); the sheet starts at the origin. `max_angle_step`:
+    /// path following, the largest rest-angle change per sub-step in degrees (None: no
+    /// limit), as a script's `[solver] max_angle_step`.
+    #[staticmethod]
+    #[pyo3(signature = (path, material=None, *, size=None, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, max_angle_step=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn from_pattern(
+        path: std::path::PathBuf,
+        material: Option<&Bound<'_, PyAny>>,
+        size: Option<f64>,
+        integrator: &str,
+        dt: f64,
+        gravity: bool,
+        mass_damping: f64,
+        stiffness_damping: f64,
+        max_angle_step: Option<f64>,
+    ) -> PyResult<Sheet> {
+        if !shell_core::script::is_pattern(&path) {
+            return Err(value_error(format!(
+                "{}: a crease pattern must be a .fold or .svg file",
+                path.display()
+            )));
+        }
+        let name = path.display().to_string();
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| value_error(format!("{name}: {e}")))?;
+        let fold = shell_core::script::pattern_fold_text(&path, &text).map_err(value_error)?;
+        let run = PatternRun {
+            size,
+            ..PatternRun::default()
+        };
+        let (_, sim) =
+            pattern_script(&fold, &name, &run).map_err(|e| value_error(e.to_string()))?;
+        let s = SolverArgs {
+            integrator,
+            dt,
+            gravity,
+            mass_damping,
+            stiffness_damping,
+            max_angle_step,
+        };
+        Sheet::build(sim.mesh().clone(), material_of(material)?, &s)
+    }
+
+    /// Ramps every crease of the sheet (a pattern's, or any cut so far) to `percent` of its
+    /// angle over `duration` seconds from now, all together, as `shellfold run` folds a
+    /// pattern. No time passes.
+    #[pyo3(signature = (percent=100.0, duration=2.0, *, ramp="linear", tan=false))]
+    fn fold_pattern(&mut self, percent: f64, duration: f64, ramp: &str, tan: bool) -> PyResult<()> {
+        let ramp = ramp_of(ramp)?;
+        self.sim
+            .fold_pattern(percent / 100.0, duration, ramp, param_of(tan))
+            .map_err(|e| sim_error(&e))?;
+        Ok(())
     }
 
     /// Cuts a crease from `from_` to `to` (points (x, y) in metres, or names such as

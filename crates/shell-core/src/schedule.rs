@@ -146,6 +146,15 @@ impl Schedule {
             .fold(0.0, f64::max)
     }
 
+    /// The largest change of any ramp's rest angle from `t0` to `t1` (radians). Ramps are
+    /// monotone in time, so this is the largest change anywhere in between.
+    pub fn max_change(&self, t0: f64, t1: f64) -> f64 {
+        self.ramps
+            .iter()
+            .map(|r| (r.angle_at(t1) - r.angle_at(t0)).abs())
+            .fold(0.0, f64::max)
+    }
+
     /// Sets every scheduled hinge's rest angle for time `t`.
     ///
     /// # Errors

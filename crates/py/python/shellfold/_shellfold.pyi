@@ -1,6 +1,7 @@
 """The native part of the shellfold package (pyo3). Hand-written stubs, checked against the
 module by ``python -m mypy.stubtest shellfold``."""
 
+import os
 from typing import Callable, Iterable, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
@@ -82,6 +83,27 @@ class Sheet:
         mass_damping: float = 0.0,
         stiffness_damping: float = 0.0,
     ) -> Sheet: ...
+    @staticmethod
+    def from_pattern(
+        path: Union[str, os.PathLike[str]],
+        material: Union[Material, str, None] = None,
+        *,
+        size: Optional[float] = None,
+        integrator: str = "backward-euler",
+        dt: float = ...,
+        gravity: bool = False,
+        mass_damping: float = 0.0,
+        stiffness_damping: float = 0.0,
+        max_angle_step: Optional[float] = None,
+    ) -> Sheet: ...
+    def fold_pattern(
+        self,
+        percent: float = 100.0,
+        duration: float = 2.0,
+        *,
+        ramp: str = "linear",
+        tan: bool = False,
+    ) -> None: ...
     def fold(
         self,
         from_: _Point,

@@ -107,6 +107,11 @@ pub struct SolverParams {
     pub adaptive: bool,
     /// Smallest sub-step, as a fraction of the requested dt, before giving up.
     pub min_substep_fraction: f64,
+    /// Path following for folds: the largest change of any rest angle within one sub-step
+    /// (radians). Sub-steps are halved until the schedule moves no rest angle by more (down
+    /// to the smallest sub-step), so that a large step cannot land the sheet on another
+    /// folding branch. `None`: no limit.
+    pub max_angle_step: Option<f64>,
     /// A sub-step whose elastic + kinetic energy grows by more than this factor (beyond the
     /// work of loads and rest-angle changes) is a blow-up.
     pub blowup_factor: f64,
@@ -151,6 +156,7 @@ impl SolverParams {
             step_tolerance: 1e-6,
             adaptive: !integrator.is_explicit(),
             min_substep_fraction: 1.0 / 1024.0,
+            max_angle_step: None,
             blowup_factor: 100.0,
             hessian: HessianChoice::default(),
             linear: LinearOptions::default(),
@@ -175,6 +181,13 @@ impl SolverParams {
                 "damping must be finite and non-negative, got α = {}, β = {}",
                 d.mass, d.stiffness
             ));
+        }
+        if let Some(a) = self.max_angle_step {
+            if !(a > 0.0 && a.is_finite()) {
+                return Err(format!(
+                    "max_angle_step must be positive and finite, got {a} rad"
+                ));
+            }
         }
         if self.max_newton_iterations == 0 {
             return Err("max_newton_iterations must be at least 1".into());

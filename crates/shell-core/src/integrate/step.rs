@@ -191,6 +191,11 @@ pub fn step_with(
     let floor = 1e-6 * model.material().bending_stiffness();
     while state.t < t_end - 1e-12 * dt {
         h = h.min(t_end - state.t);
+        if let Some(limit) = params.max_angle_step {
+            while h / 2.0 >= min_h && schedule.max_change(state.t, state.t + h) > limit {
+                h /= 2.0;
+            }
+        }
         let saved = state.clone();
         let outcome = substep(params, model, state, pins, schedule, h, ws, floor, limiter);
         match outcome {

@@ -55,6 +55,7 @@ pub(crate) fn simulation_of(mesh: Mesh, script: &Script) -> Result<Simulation, S
     );
     params.damping.mass = script.solver.mass_damping;
     params.damping.stiffness = script.solver.stiffness_damping;
+    params.max_angle_step = script.solver.max_angle_step.map(f64::to_radians);
     Simulation::new(mesh, mat, opts, params)
 }
 

@@ -140,6 +140,16 @@ pub fn parse_script(text: &str, file: &str) -> Result<Script, ScriptError> {
             "solver: damping must be finite and ≥ 0".into(),
         ));
     }
+    if let Some(a) = s.max_angle_step {
+        if !(a.is_finite() && a > 0.0) {
+            return Err(err(
+                header_line("[solver]", 0),
+                None,
+                None,
+                format!("solver: max_angle_step {a} must be positive degrees"),
+            ));
+        }
+    }
     for (k, st) in script.steps.iter().enumerate() {
         let step_err = |m: String| err(header_line("[[step]]", k), None, Some(k + 1), m);
         check_step(st, p.width, p.height).map_err(step_err)?;

@@ -105,6 +105,10 @@ pub struct SolverSpec {
     /// Rayleigh stiffness damping β (s). Default 0.
     #[serde(default)]
     pub stiffness_damping: f64,
+    /// Path following: the largest change of any crease's rest angle within one sub-step
+    /// (degrees); sub-steps are halved to keep to it. Default: no limit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_angle_step: Option<f64>,
 }
 
 fn default_integrator() -> String {
@@ -134,6 +138,7 @@ impl Default for SolverSpec {
             dt: default_dt(),
             mass_damping: 0.0,
             stiffness_damping: 0.0,
+            max_angle_step: None,
         }
     }
 }

@@ -587,3 +587,45 @@ fn ramps_overlap_and_a_later_ramp_takes_over() {
     assert_eq!(at(&mut model, 9.0), (0.5, -1.0));
     assert!(s.push(r(hs[0], 0.0, 1.0, 0.0, -1.0, Ramp::Linear)).is_err());
 }
+
+#[test]
+fn max_angle_step_splits_a_step_until_no_rest_angle_moves_more() {
+    // A 30° ramp over 0.1 s, stepped at 0.05 s: 15° of rest angle per step. With a 2° limit
+    // each step takes at least 8 sub-steps (15 / 2 → halved three times to 1.875°), and the
+    // step still ends at its time with the ramp's angle.
+    let mut mesh = sheet(0.04, 0.04, 0.01);
+    fold(&mut mesh, [0.0, 0.02], [0.04, 0.02], 30.0);
+    let mat = Material::preset("kami").unwrap();
+    let model0 = ShellModel::new(&mesh, &mat, &ModelOptions::default()).unwrap();
+    let sched = ramp_all(&model0, 30f64.to_radians(), 0.0, 0.1);
+    let run_with = |limit: Option<f64>| {
+        let mut model = model0.clone();
+        let mut state = State::flat(&mesh);
+        let pins = pin_where(&mesh, &state, |p| p[1] < 0.01);
+        let mut params = SolverParams::new(Integrator::BackwardEuler);
+        params.max_angle_step = limit.map(f64::to_radians);
+        let mut ws = Workspace::new();
+        let d = step(
+            &params, &mut model, &mut state, &pins, &sched, 0.05, &mut ws,
+        )
+        .unwrap();
+        (d, state.t, model.rest_angles().to_vec())
+    };
+    let (free, t0, rest0) = run_with(None);
+    let (limited, t1, rest1) = run_with(Some(2.0));
+    assert_eq!(free.substeps, 1, "{free:?}");
+    assert!(limited.substeps >= 8, "{} sub-steps", limited.substeps);
+    assert!(limited.min_substep <= 0.05 / 8.0 + 1e-15);
+    assert_eq!((t0, t1), (0.05, 0.05));
+    // Both end at the ramp's angles for t = 0.05 (the sub-steps' times add up to it to
+    // rounding).
+    for (a, b) in rest0.iter().zip(&rest1) {
+        assert!((a - b).abs() <= 1e-12, "{a} against {b}");
+    }
+    assert!(rest1
+        .iter()
+        .any(|&a| (a - 15f64.to_radians()).abs() < 1e-12));
+    let mut bad = SolverParams::new(Integrator::BackwardEuler);
+    bad.max_angle_step = Some(0.0);
+    assert!(bad.validate().unwrap_err().contains("max_angle_step"));
+}

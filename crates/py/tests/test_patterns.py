@@ -1,0 +1,59 @@
+"""Crease patterns as sheets: ``Sheet.from_pattern`` for FOLD and SVG, ``fold_pattern``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from shellfold import Sheet
+
+ONE_VALLEY = """<svg xmlns="http://www.w3.org/2000/svg">
+<rect x="0" y="0" width="200" height="100" fill="none" stroke="#000"/>
+<line x1="100" y1="0" x2="100" y2="100" stroke="blue" opacity="0.5"/>
+</svg>
+"""
+
+
+def test_svg_and_fold_of_one_pattern_give_the_same_sheet(repo: Path) -> None:
+    patterns = repo / "assets" / "patterns" / "origami-simulator"
+    svg = Sheet.from_pattern(patterns / "bird-base.svg", "kami", size=0.2)
+    fold = Sheet.from_pattern(str(patterns / "bird-base.fold"), "kami", size=0.2)
+    assert svg.n_vertices == fold.n_vertices == 13
+    for s in (svg, fold):
+        uv = s.material_coords
+        assert uv.min(axis=0) == pytest.approx([0.0, 0.0], abs=1e-12)
+        assert (uv.max(axis=0) - uv.min(axis=0)).max() == pytest.approx(0.2)
+        kinds = list(s.edge_kinds)
+        assert kinds.count("mountain") == 12 and kinds.count("valley") == 8, kinds
+        # Cut, not folded: flat, and no rest angle moved yet.
+        assert np.all(s.positions[:, 2] == 0.0)
+        rest = s.rest_angles()
+        assert np.all(rest[~np.isnan(rest)] == 0.0)
+
+
+def test_fold_pattern_folds_every_crease_to_its_percentage(tmp_path: Path) -> None:
+    path = tmp_path / "one-valley.svg"
+    path.write_text(ONE_VALLEY)
+    sheet = Sheet.from_pattern(path, "kami", size=0.2)
+    sheet.fold_pattern(100.0, duration=1.0)
+    sheet.run(1.0)
+    assert sheet.settle(3.0)
+    creases = np.array([k == "valley" for k in sheet.edge_kinds])
+    angles = sheet.edge_angles()[creases]
+    assert angles.size > 0
+    np.testing.assert_allclose(angles, 90.0, atol=0.1)
+
+
+def test_bad_patterns_raise_value_errors_naming_the_place(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.svg"
+    bad.write_text(ONE_VALLEY.replace('stroke="blue"', 'stroke="orange"'))
+    with pytest.raises(ValueError, match=r"bad\.svg: line 3, <line>: .*outside the conventions"):
+        Sheet.from_pattern(bad)
+    script = tmp_path / "x.toml"
+    script.write_text("")
+    with pytest.raises(ValueError, match=r"must be a \.fold or \.svg file"):
+        Sheet.from_pattern(script)
+    with pytest.raises(ValueError, match="missing.fold"):
+        Sheet.from_pattern(tmp_path / "missing.fold")
