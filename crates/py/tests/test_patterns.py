@@ -57,3 +57,16 @@ def test_bad_patterns_raise_value_errors_naming_the_place(tmp_path: Path) -> Non
         Sheet.from_pattern(script)
     with pytest.raises(ValueError, match="missing.fold"):
         Sheet.from_pattern(tmp_path / "missing.fold")
+
+
+def test_quasi_static_path_following_folds_the_bird_base(repo: Path) -> None:
+    bird = repo / "assets" / "patterns" / "origami-simulator" / "bird-base.svg"
+    sheet = Sheet.from_pattern(bird, "kami", integrator="quasi-static", max_angle_step=1.0)
+    sheet.fold_pattern(100.0, duration=2.0)
+    sheet.run(2.0)
+    sheet.settle(3.0)
+    kinds = sheet.edge_kinds
+    creases = np.array([k in ("mountain", "valley") for k in kinds])
+    error = np.abs(sheet.edge_angles()[creases] - sheet.rest_angles()[creases])
+    assert creases.sum() == 20
+    assert error.max() < 0.5, error
