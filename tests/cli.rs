@@ -737,3 +737,60 @@ fn an_svg_crease_pattern_runs_and_inspects_like_its_fold_file() {
     assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT, "{err}");
     assert!(err.contains("line 3"), "{err}");
 }
+
+#[test]
+fn a_pattern_folds_quasi_statically_with_path_following_from_the_command_line() {
+    let bird = patterns().join("bird-base.svg");
+    let dir = temp("path-following");
+    let (code, _, err) = run(&[
+        "run",
+        bird.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--no-png",
+        "-q",
+        "--integrator",
+        "quasi-static",
+        "--max-angle-step",
+        "1",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let (_, edges) = common::read_result(&dir.join("bird-base.fold"));
+    let mut n = 0;
+    for e in common::creases(&edges) {
+        assert!(
+            (e.measured - e.target).abs() < 0.5,
+            "{}° for {}°",
+            e.measured,
+            e.target
+        );
+        n += 1;
+    }
+    assert_eq!(n, 20);
+    for (flag, value, says) in [
+        (
+            "--integrator",
+            "leapfrog",
+            "unknown integrator \"leapfrog\"",
+        ),
+        ("--dt", "0", "time step 0 s must be positive"),
+        (
+            "--max-angle-step",
+            "-2",
+            "max angle step -2° must be positive",
+        ),
+    ] {
+        let bad = dir.join(format!("bad-{}", flag.trim_start_matches('-')));
+        let arg = format!("{flag}={value}");
+        let (code, _, err) = run(&[
+            "run",
+            bird.to_str().unwrap(),
+            "--out",
+            bad.to_str().unwrap(),
+            &arg,
+        ]);
+        assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT, "{flag} {value}: {err}");
+        assert!(err.contains("bird-base.svg") && err.contains(says), "{err}");
+        assert!(!bad.join("bird-base.fold").exists());
+    }
+}

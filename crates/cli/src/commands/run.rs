@@ -6,7 +6,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use shell_core::script::PatternRun;
+use shell_core::script::{PatternRun, SolverSpec};
 
 use super::batch::{expand, run_all, summary};
 use super::images::ImageOptions;
@@ -35,16 +35,27 @@ pub struct Args {
     /// How many inputs fold at once (default: the number of cores).
     #[arg(long, short)]
     pub jobs: Option<usize>,
-    /// FOLD inputs: fold every crease to this percentage of its assigned angle.
+    /// Pattern inputs (FOLD, SVG): fold every crease to this percentage of its assigned angle.
     #[arg(long, default_value_t = 100.0)]
     pub fold_percent: f64,
-    /// FOLD inputs: the longer side of the sheet in metres (default: from the file's
+    /// Pattern inputs: the longer side of the sheet in metres (default: from the file's
     /// frame_unit, or 0.2 m for unit-less patterns such as Origami Simulator's).
     #[arg(long)]
     pub size: Option<f64>,
-    /// FOLD inputs: seconds over which the creases fold (then the sheet settles).
+    /// Pattern inputs: seconds over which the creases fold (then the sheet settles).
     #[arg(long, default_value_t = 2.0)]
     pub fold_duration: f64,
+    /// Pattern inputs: the integrator (backward-euler, newmark, newmark-damped,
+    /// quasi-static, explicit-euler, symplectic-euler).
+    #[arg(long, default_value = "backward-euler")]
+    pub integrator: String,
+    /// Pattern inputs: the time step in seconds.
+    #[arg(long, default_value_t = shell_core::script::DEFAULT_DT)]
+    pub dt: f64,
+    /// Pattern inputs: path following, the largest change of any rest angle within one
+    /// sub-step in degrees (default: no limit).
+    #[arg(long, value_name = "DEGREES")]
+    pub max_angle_step: Option<f64>,
     /// Do not render `DIR/<name>.png` of the final state.
     #[arg(long)]
     pub no_png: bool,
@@ -84,6 +95,12 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, 
             size: args.size,
             percent: args.fold_percent,
             duration: args.fold_duration,
+            solver: SolverSpec {
+                integrator: args.integrator.clone(),
+                dt: args.dt,
+                max_angle_step: args.max_angle_step,
+                ..SolverSpec::default()
+            },
             ..PatternRun::default()
         },
         verbose: args.verbose,

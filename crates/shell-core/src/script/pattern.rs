@@ -90,6 +90,15 @@ pub fn pattern_script(
             run.duration, run.settle
         )));
     }
+    let sv = &run.solver;
+    if !(sv.dt.is_finite() && sv.dt > 0.0) {
+        return Err(err(format!("time step {} s must be positive", sv.dt)));
+    }
+    if let Some(a) = sv.max_angle_step {
+        if !(a.is_finite() && a > 0.0) {
+            return Err(err(format!("max angle step {a}° must be positive")));
+        }
+    }
     let unit = read_fold_with(text, &ImportOptions::default()).map_err(|e| err(e.to_string()))?;
     let (lo, hi) = unit.mesh.uv_bounds();
     let longest = (hi[0] - lo[0]).max(hi[1] - lo[1]);
