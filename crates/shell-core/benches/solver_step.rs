@@ -16,6 +16,8 @@
 //! The floor of a step is one assembly of the Hessian plus one numeric factorisation and
 //! solve of its matrix, timed on the flat sheet (best of three).
 
+#[path = "../../../bench/chart_files.rs"]
+mod chart_files;
 #[path = "../../../bench/machine.rs"]
 mod machine;
 
@@ -364,7 +366,7 @@ fn draw(rows: &[Row], root: &str, dir: &str) {
             .find(|r| r.vertices == b.vertices)
             .map(|r| r.dofs as f64);
     }
-    match load_font() {
+    match chart_files::load_font() {
         Some(()) => {
             if let Err(e) = chart(rows, &before, &format!("{root}/charts/solver-step.png")) {
                 eprintln!("chart: {e}");
@@ -450,13 +452,6 @@ fn before_points(json: &str) -> Vec<Before> {
         .collect()
 }
 
-fn load_font() -> Option<()> {
-    let path = std::env::var("SPEED_ACCURACY_FONT")
-        .unwrap_or_else(|_| "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf".into());
-    let bytes: &'static [u8] = Box::leak(std::fs::read(path).ok()?.into_boxed_slice());
-    plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).ok()
-}
-
 fn colour(name: &str) -> RGBColor {
     match name {
         "backward-euler" => RGBColor(213, 94, 0),
@@ -480,15 +475,7 @@ fn chart(rows: &[Row], before: &[Before], path: &str) -> Result<(), String> {
         split_panel(&right, rows)?;
         root.present().map_err(|e| e.to_string())?;
     }
-    if let Some(dir) = std::path::Path::new(path).parent() {
-        std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
-    }
-    let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), w, h);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    let mut out = enc.write_header().map_err(|e| e.to_string())?;
-    out.write_image_data(&buf).map_err(|e| e.to_string())
+    chart_files::write_png(std::path::Path::new(path), w, h, &buf)
 }
 
 type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
@@ -650,12 +637,5 @@ fn split_panel(area: &Area, rows: &[Row]) -> Result<(), String> {
 }
 
 fn span(v: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = v
-        .filter(|x| x.is_finite() && *x > 0.0)
-        .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
-    if lo.is_finite() {
-        (lo / 1.5, hi * 1.5)
-    } else {
-        (1.0, 10.0)
-    }
+    chart_files::log_range(v, (1.0, 10.0))
 }

@@ -10,6 +10,8 @@
 //! subset and writes `*_quick.*` results and `bench/charts/quick/` (neither is committed). Charts need a TrueType font: DejaVu Sans from the system, or the file named by
 //! `SPEED_ACCURACY_FONT`; without one the charts are skipped.
 
+#[path = "../../../bench/chart_files.rs"]
+mod chart_files;
 #[path = "../../../bench/machine.rs"]
 mod machine;
 
@@ -247,7 +249,7 @@ fn main() {
         println!("{h}");
     }
     write_results(&runs, &headlines, total, quick);
-    match load_font() {
+    match chart_files::load_font() {
         Some(()) => {
             if let Err(e) = charts(&runs, if quick { "quick/" } else { "" }) {
                 eprintln!("charts: {e}");
@@ -390,13 +392,6 @@ fn write_results(runs: &[Run], headlines: &[String], total: f64, quick: bool) {
     }
 }
 
-fn load_font() -> Option<()> {
-    let path = std::env::var("SPEED_ACCURACY_FONT")
-        .unwrap_or_else(|_| "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf".into());
-    let bytes: &'static [u8] = Box::leak(std::fs::read(path).ok()?.into_boxed_slice());
-    plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).ok()
-}
-
 const W: u32 = 800;
 const H: u32 = 500;
 
@@ -414,26 +409,11 @@ fn png(
     }
     let path = std::path::PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../bench/charts"))
         .join(format!("{name}.png"));
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
-    }
-    let file = std::fs::File::create(&path).map_err(|e| e.to_string())?;
-    let mut enc = png::Encoder::new(std::io::BufWriter::new(file), W, H);
-    enc.set_color(png::ColorType::Rgb);
-    enc.set_depth(png::BitDepth::Eight);
-    let mut w = enc.write_header().map_err(|e| e.to_string())?;
-    w.write_image_data(&buf).map_err(|e| e.to_string())
+    chart_files::write_png(&path, W, H, &buf)
 }
 
 fn bounds(v: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (lo, hi) = v
-        .filter(|x| x.is_finite() && *x > 0.0)
-        .fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
-    if lo.is_finite() {
-        (lo / 1.5, hi * 1.5)
-    } else {
-        (1e-3, 1.0)
-    }
+    chart_files::log_range(v, (1e-3, 1.0))
 }
 
 type LogLogChart<'a, 'b> =
