@@ -20,8 +20,9 @@
 //!
 //! Geometry: `<line>`, `<polyline>`, `<polygon>`, `<rect>` (its four sides) and `<path>`
 //! with straight segments (`M L H V Z`, absolute or relative); curved path segments, circles
-//! and ellipses are errors (they are not crease lines). `transform` attributes of the element
-//! and every enclosing group are applied. `<defs>`, `<clipPath>`, `<mask>`, `<symbol>`,
+//! and ellipses are errors (they are not crease lines), and so is `<use>` (expand references
+//! before export). `transform` attributes of the element and every enclosing group are
+//! applied. `<defs>`, `<clipPath>`, `<mask>`, `<symbol>`,
 //! `<marker>`, `<pattern>`, text and metadata are skipped. Lengths are user units (a `px`
 //! suffix is accepted; other units are errors); the `viewBox` is ignored, as the FOLD reader
 //! scales the sheet anyway.
@@ -135,12 +136,8 @@ pub fn read_svg(text: &str, opts: &SvgOptions) -> Result<Graph, SvgError> {
         ));
     }
     let mut segments = Vec::new();
-    shapes::collect(
-        root,
-        &style::Style::root(),
-        &shapes::Affine::IDENTITY,
-        &mut segments,
-    )?;
+    let top = style::Style::of(&root, &style::Style::root())?;
+    shapes::collect(root, &top, &shapes::Affine::IDENTITY, &mut segments)?;
     if !segments
         .iter()
         .any(|s: &Segment| s.kind == planar::Kind::Boundary)

@@ -96,6 +96,12 @@ pub(super) fn collect(
                     });
                 }
             }
+            "use" => {
+                return Err(SvgError::at(
+                    &child,
+                    "references (<use>) are not read: expand them into the drawing before export",
+                ))
+            }
             "circle" | "ellipse" => {
                 return Err(SvgError::at(
                     &child,

@@ -79,6 +79,14 @@ fn every_stroke_colour_has_its_kind_and_opacity_sets_the_angle() {
 }
 
 #[test]
+fn a_stroke_on_the_root_element_is_inherited() {
+    let text = "<svg xmlns=\"http://www.w3.org/2000/svg\" stroke=\"#000\">\n<rect x=\"0\" y=\"0\" width=\"10\" height=\"10\"/>\n<line x1=\"5\" y1=\"0\" x2=\"5\" y2=\"10\" stroke=\"red\"/>\n</svg>";
+    let g = read_svg(text, &SvgOptions::default()).expect("reads");
+    assert_eq!(lines(&g, Kind::Boundary).len(), 6);
+    assert_eq!(lines(&g, Kind::Mountain).len(), 1);
+}
+
+#[test]
 fn stroke_and_opacity_come_from_groups_and_transforms_compose() {
     // The group moves by (10, 0) then scales by 2 (SVG applies the rightmost first); the
     // line's own transform moves it by (0, 5) inside that.
@@ -243,6 +251,9 @@ fn bad_input_names_the_element_and_its_line() {
         e.message.contains("curved shapes") && e.element.as_deref() == Some("circle"),
         "{e}"
     );
+
+    let e = err(&svg(&format!("{SQUARE}\n<use href=\"#crease\"/>")));
+    assert!(e.message.contains("<use>") && e.line == Some(3), "{e}");
 
     let e = err(&svg(
         "<line x1=\"0\" y1=\"0\" x2=\"1\" y2=\"1\" stroke=\"red\"/>",
