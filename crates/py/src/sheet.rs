@@ -13,7 +13,7 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use shell_core::script::{
-    pattern_script, pin_points, pin_region, pin_segment, resolve, run_for, PatternRun, Point,
+    pattern_document, pattern_sheet, pin_points, pin_region, pin_segment, resolve, run_for, Point,
 };
 use shell_core::{
     AngleParam, CreaseLine, Integrator, ModelOptions, Ramp, SimError, Simulation, SolverParams,
@@ -496,13 +496,8 @@ impl Sheet {
         let name = path.display().to_string();
         let text =
             std::fs::read_to_string(&path).map_err(|e| value_error(format!("{name}: {e}")))?;
-        let fold = shell_core::script::pattern_fold_text(&path, &text).map_err(value_error)?;
-        let run = PatternRun {
-            size,
-            ..PatternRun::default()
-        };
-        let (_, sim) =
-            pattern_script(&fold, &name, &run).map_err(|e| value_error(e.to_string()))?;
+        let doc = pattern_document(&path, &text).map_err(value_error)?;
+        let mesh = pattern_sheet(&doc, &name, size).map_err(|e| value_error(e.to_string()))?;
         let s = SolverArgs {
             integrator,
             dt,
@@ -511,7 +506,7 @@ impl Sheet {
             stiffness_damping,
             max_angle_step,
         };
-        Sheet::build(sim.mesh().clone(), material_of(material)?, &s)
+        Sheet::build(mesh, material_of(material)?, &s)
     }
 
     /// Ramps every crease of the sheet (a pattern's, or any cut so far) to `percent` of its

@@ -22,10 +22,10 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
     let name = args.file.display();
     let text = std::fs::read_to_string(&args.file)
         .map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
-    let fold =
-        shell_core::script::pattern_fold_text(&args.file, &text).map_err(CliError::bad_input)?;
-    let pat =
-        fold_format::read_fold(&fold).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
+    let doc =
+        shell_core::script::pattern_document(&args.file, &text).map_err(CliError::bad_input)?;
+    let pat = fold_format::read_fold_value(doc, &fold_format::ImportOptions::default())
+        .map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
     let m = &pat.mesh;
     let mut counts = [0usize; 4];
     let (mut boundary, mut plain) = (0, 0);

@@ -4,6 +4,9 @@
 
 use std::path::Path;
 
+use fold_mesh::fold_format::FoldError;
+use serde_json::Value;
+
 use super::{build, parse_script, pattern_script, PatternRun, Script};
 use crate::Simulation;
 
@@ -31,18 +34,19 @@ fn is_svg_ext(e: &std::ffi::OsStr) -> bool {
     e.eq_ignore_ascii_case("svg")
 }
 
-/// The FOLD text of a crease pattern file's `text`: itself for FOLD, the converted
-/// document for SVG ([`fold_mesh::svg`]).
+/// The FOLD document of a crease pattern file's `text` (from `path`): the parsed JSON for
+/// FOLD, the converted drawing for SVG ([`fold_mesh::svg`]).
 ///
 /// # Errors
-/// The SVG reader's message, naming the file and line.
-pub fn pattern_fold_text(path: &Path, text: &str) -> Result<String, String> {
-    if !path.extension().is_some_and(is_svg_ext) {
-        return Ok(text.to_string());
+/// The JSON parser's or the SVG reader's message, naming the file (and the line).
+pub fn pattern_document(path: &Path, text: &str) -> Result<Value, String> {
+    let name = path.display();
+    if path.extension().is_some_and(is_svg_ext) {
+        return fold_mesh::svg::svg_to_fold(text, &fold_mesh::svg::SvgOptions::default())
+            .map_err(|e| format!("{name}: {e}"));
     }
-    let doc = fold_mesh::svg::svg_to_fold(text, &fold_mesh::svg::SvgOptions::default())
-        .map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(doc.to_string())
+    let json = text.strip_prefix('\u{feff}').unwrap_or(text);
+    serde_json::from_str(json).map_err(|e| format!("{name}: {}", FoldError::from(e)))
 }
 
 /// Reads `path`: a crease pattern (FOLD or SVG) folded as `pattern` says, or a fold
@@ -56,8 +60,8 @@ pub fn load_input(path: &Path, pattern: &PatternRun) -> Result<Input, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: {e}"))?;
     let is_pattern = is_pattern(path);
     let (script, sim) = if is_pattern {
-        let fold = pattern_fold_text(path, &text)?;
-        pattern_script(&fold, &name, pattern).map_err(|e| e.to_string())?
+        let doc = pattern_document(path, &text)?;
+        pattern_script(&doc, &name, pattern).map_err(|e| e.to_string())?
     } else {
         let script = parse_script(&text, &name).map_err(|e| e.to_string())?;
         let sim = build(&script).map_err(|e| format!("{name}: {e}"))?;

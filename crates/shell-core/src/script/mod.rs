@@ -12,9 +12,9 @@ pub use apply::{
     apply, build, cut_all_folds, fold_lines, pin_points, pin_region, pin_segment, run_for,
     ScriptEvent,
 };
-pub use input::{is_pattern, load_input, pattern_fold_text, Input};
+pub use input::{is_pattern, load_input, pattern_document, Input};
 pub use parse::{parse_script, resolve, ScriptError};
-pub use pattern::{pattern_script, PatternRun};
+pub use pattern::{pattern_script, pattern_sheet, PatternRun};
 pub use types::{
     default_edge_length, CreaseSpec, FoldAllStep, FoldStep, MaterialSpec, MeshSpec, PaperSpec,
     PinSpec, Point, RegionSpec, Script, SegmentSpec, SettleStep, SolverSpec, Step, ViewTable,

@@ -1,7 +1,9 @@
 //! A FOLD crease pattern as a run: every crease folds together to its assigned angle (or a
 //! percentage of it), then the sheet settles — what `shellfold run pattern.fold` does.
 
-use fold_mesh::fold_format::{read_fold_with, ImportOptions};
+use fold_mesh::fold_format::{read_fold_value, ImportOptions};
+use fold_mesh::Mesh;
+use serde_json::Value;
 
 use super::apply::simulation_of;
 use super::types::{
@@ -50,35 +52,70 @@ impl Default for PatternRun {
     }
 }
 
-/// Reads a FOLD crease pattern (`text`, from `file`) and returns the script that folds it as
-/// `run` says (a `fold-all` step, then a `settle`) with the simulation of its sheet, moved so
-/// that its bounding box starts at the origin (named points then work as in scripts).
+/// The flat sheet of a crease pattern's FOLD document `doc` (from `file`): its mesh with
+/// every crease cut, `size` metres on its longer side (`None`: from the file's
+/// `frame_unit` when it is a physical unit, else [`PatternRun::DEFAULT_SIZE`]), moved so that
+/// its bounding box starts at the origin.
 ///
 /// # Errors
-/// [`ScriptError`] naming the file: a malformed pattern (with the FOLD key and index), or
-/// bad run options.
-pub fn pattern_script(
-    text: &str,
-    file: &str,
-    run: &PatternRun,
-) -> Result<(Script, Simulation), ScriptError> {
-    let err = |message: String| ScriptError {
+/// [`ScriptError`] naming the file: a malformed pattern (with the FOLD key and index), or a
+/// size that is not positive.
+pub fn pattern_sheet(doc: &Value, file: &str, size: Option<f64>) -> Result<Mesh, ScriptError> {
+    let err = |message: String| file_error(file, message);
+    if let Some(s) = size {
+        if !(s.is_finite() && s > 0.0) {
+            return Err(err(format!("sheet size {s} m must be positive")));
+        }
+    }
+    let read =
+        |opts: &ImportOptions| read_fold_value(doc.clone(), opts).map_err(|e| err(e.to_string()));
+    let unit = read(&ImportOptions::default())?;
+    let (lo, hi) = unit.mesh.uv_bounds();
+    let longest = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+    let size = size.unwrap_or_else(|| {
+        unit.meta
+            .unit_in_metres()
+            .map_or(PatternRun::DEFAULT_SIZE, |m| m * longest)
+    });
+    let mut mesh = read(&ImportOptions {
+        scale: size / longest,
+        ..ImportOptions::default()
+    })?
+    .mesh;
+    let (lo, _) = mesh.uv_bounds();
+    mesh.translate([-lo[0], -lo[1]]);
+    Ok(mesh)
+}
+
+fn file_error(file: &str, message: String) -> ScriptError {
+    ScriptError {
         file: file.to_string(),
         line: None,
         column: None,
         step: None,
         message,
-    };
+    }
+}
+
+/// Reads a crease pattern's FOLD document `doc` (from `file`; [`super::pattern_document`]
+/// reads FOLD and SVG files into one) and returns the script that folds it as `run` says (a
+/// `fold-all` step, then a `settle`) with the simulation of its sheet ([`pattern_sheet`]),
+/// so that named points work as in scripts.
+///
+/// # Errors
+/// [`ScriptError`] naming the file: a malformed pattern (with the FOLD key and index), or
+/// bad run options.
+pub fn pattern_script(
+    doc: &Value,
+    file: &str,
+    run: &PatternRun,
+) -> Result<(Script, Simulation), ScriptError> {
+    let err = |message: String| file_error(file, message);
     if !(run.percent.is_finite() && (0.0..=100.0).contains(&run.percent)) {
         return Err(err(format!(
             "fold percent {} is outside [0, 100]",
             run.percent
         )));
-    }
-    if let Some(s) = run.size {
-        if !(s.is_finite() && s > 0.0) {
-            return Err(err(format!("sheet size {s} m must be positive")));
-        }
     }
     if !(run.duration.is_finite()
         && run.duration >= 0.0
@@ -99,23 +136,8 @@ pub fn pattern_script(
             return Err(err(format!("max angle step {a}° must be positive")));
         }
     }
-    let unit = read_fold_with(text, &ImportOptions::default()).map_err(|e| err(e.to_string()))?;
-    let (lo, hi) = unit.mesh.uv_bounds();
-    let longest = (hi[0] - lo[0]).max(hi[1] - lo[1]);
-    let size = run.size.unwrap_or_else(|| {
-        unit.meta
-            .unit_in_metres()
-            .map_or(PatternRun::DEFAULT_SIZE, |m| m * longest)
-    });
-    let opts = ImportOptions {
-        scale: size / longest,
-        ..ImportOptions::default()
-    };
-    let mut mesh = read_fold_with(text, &opts)
-        .map_err(|e| err(e.to_string()))?
-        .mesh;
+    let mesh = pattern_sheet(doc, file, run.size)?;
     let (lo, hi) = mesh.uv_bounds();
-    mesh.translate([-lo[0], -lo[1]]);
     let script = Script {
         paper: PaperSpec {
             width: hi[0] - lo[0],
