@@ -386,49 +386,41 @@ struct Before {
     ms: f64,
 }
 
-/// The value of `key` in one flat JSON object of this bench's output.
-fn field(row: &str, key: &str) -> Option<String> {
-    let at = row.find(&format!("\"{key}\":"))? + key.len() + 3;
-    let rest = &row[at..];
-    let end = rest.find([',', '}']).unwrap_or(rest.len());
-    Some(rest[..end].trim_matches('"').to_string())
+/// The row objects of a `solver_step.json` (none when it does not parse).
+fn json_rows(json: &str) -> Vec<serde_json::Value> {
+    let doc: serde_json::Value = serde_json::from_str(json).unwrap_or_default();
+    doc["rows"].as_array().cloned().unwrap_or_default()
 }
 
-/// The row objects of a `solver_step.json` (a flat, dependency-free scan: the file is this
-/// bench's own output).
-fn json_rows(json: &str) -> impl Iterator<Item = String> + '_ {
-    json.split("{\"vertices\"")
-        .skip(1)
-        .map(|row| format!("{{\"vertices\"{row}"))
+fn num(row: &serde_json::Value, key: &str) -> f64 {
+    row[key].as_f64().unwrap_or(0.0)
 }
 
 /// This bench's rows read back from its JSON (to redraw the chart).
 fn rows_of(json: &str) -> Vec<Row> {
-    let num = |row: &str, key: &str| -> f64 {
-        field(row, key).and_then(|v| v.parse().ok()).unwrap_or(0.0)
-    };
     json_rows(json)
+        .iter()
         .filter_map(|row| {
-            let integrator = Integrator::from_name(&field(&row, "integrator")?)
+            let integrator = Integrator::from_name(row["integrator"].as_str()?)
                 .ok()?
                 .name();
             Some(Row {
-                vertices: num(&row, "vertices") as usize,
-                dofs: num(&row, "dofs") as usize,
+                vertices: num(row, "vertices") as usize,
+                dofs: num(row, "dofs") as usize,
                 integrator,
-                reuse: field(&row, "reuse")? == "true",
-                steps: num(&row, "steps") as usize,
-                wall: num(&row, "wall_s"),
-                newton: num(&row, "newton") as usize,
-                assembly: num(&row, "assembly_s"),
-                line_search: num(&row, "line_search_s"),
-                factor: num(&row, "factor_s"),
-                solve: num(&row, "solve_s"),
-                factorizations: num(&row, "factorizations") as usize,
-                cg: num(&row, "cg") as usize,
-                rejected: num(&row, "rejected") as usize,
-                floor: num(&row, "floor_s"),
-                peak_rss: field(&row, "peak_rss_bytes").and_then(|v| v.parse().ok()),
+                reuse: row["reuse"].as_bool()?,
+                steps: num(row, "steps") as usize,
+                wall: num(row, "wall_s"),
+                newton: num(row, "newton") as usize,
+                assembly: num(row, "assembly_s"),
+                line_search: num(row, "line_search_s"),
+                factor: num(row, "factor_s"),
+                solve: num(row, "solve_s"),
+                factorizations: num(row, "factorizations") as usize,
+                cg: num(row, "cg") as usize,
+                rejected: num(row, "rejected") as usize,
+                floor: num(row, "floor_s"),
+                peak_rss: row["peak_rss_bytes"].as_u64(),
             })
         })
         .collect()
@@ -437,16 +429,14 @@ fn rows_of(json: &str) -> Vec<Row> {
 /// Reads the rows of an earlier `solver_step.json`.
 fn before_points(json: &str) -> Vec<Before> {
     json_rows(json)
+        .iter()
         .filter_map(|row| {
-            let vertices: usize = field(&row, "vertices")?.parse().ok()?;
-            let steps: f64 = field(&row, "steps")?.parse().ok()?;
-            let wall: f64 = field(&row, "wall_s")?.parse().ok()?;
             Some(Before {
-                vertices,
-                dofs: field(&row, "dofs").and_then(|d| d.parse().ok()),
-                integrator: field(&row, "integrator")?,
-                reuse: field(&row, "reuse")? == "true",
-                ms: 1e3 * wall / steps.max(1.0),
+                vertices: row["vertices"].as_u64()? as usize,
+                dofs: row["dofs"].as_f64(),
+                integrator: row["integrator"].as_str()?.to_string(),
+                reuse: row["reuse"].as_bool()?,
+                ms: 1e3 * row["wall_s"].as_f64()? / row["steps"].as_f64()?.max(1.0),
             })
         })
         .collect()
