@@ -263,35 +263,46 @@ impl Graph {
     /// meet within the tolerance of the straight line between their far ends (a line drawn
     /// in pieces), as Origami Simulator does, and drops the vertices left without edges.
     fn without_redundant_vertices(mut self) -> Graph {
-        loop {
-            let mut at: Vec<Vec<usize>> = vec![Vec::new(); self.points.len()];
-            for (i, e) in self.edges.iter().enumerate() {
-                at[e.a].push(i);
-                at[e.b].push(i);
-            }
-            let joint = (0..self.points.len()).find(|&v| {
-                let [i, j] = at[v][..] else {
-                    return false;
-                };
-                let (e, f) = (self.edges[i], self.edges[j]);
-                let other = |g: GraphEdge| if g.a == v { g.b } else { g.a };
-                let (p, q, r) = (self.points[other(e)], self.points[v], self.points[other(f)]);
-                e.kind == f.kind
-                    && e.angle == f.angle
-                    && other(e) != other(f)
-                    && on_interior(p, r, q, self.tolerance).is_some()
-            });
-            let Some(v) = joint else { break };
-            let [i, j] = at[v][..] else { unreachable!() };
-            let other = |g: GraphEdge| if g.a == v { g.b } else { g.a };
-            let (e, f) = (self.edges[i], self.edges[j]);
-            self.edges[i] = GraphEdge {
-                a: other(e),
-                b: other(f),
-                ..e
-            };
-            self.edges.remove(j);
+        // Each vertex's edges, by index, kept sorted so that a joint keeps its lower edge.
+        let mut at: Vec<Vec<usize>> = vec![Vec::new(); self.points.len()];
+        for (i, e) in self.edges.iter().enumerate() {
+            at[e.a].push(i);
+            at[e.b].push(i);
         }
+        let mut alive = vec![true; self.edges.len()];
+        // A join lengthens the joined edge, which can make an earlier vertex a joint: sweep
+        // until a pass joins nothing.
+        let mut joined = true;
+        while joined {
+            joined = false;
+            for v in 0..self.points.len() {
+                let [i, j] = at[v][..] else { continue };
+                let other = |g: &GraphEdge| if g.a == v { g.b } else { g.a };
+                let (e, f) = (self.edges[i], self.edges[j]);
+                let (u, w) = (other(&e), other(&f));
+                let (p, q, r) = (self.points[u], self.points[v], self.points[w]);
+                if !(e.kind == f.kind
+                    && e.angle == f.angle
+                    && u != w
+                    && on_interior(p, r, q, self.tolerance).is_some())
+                {
+                    continue;
+                }
+                self.edges[i] = GraphEdge { a: u, b: w, ..e };
+                alive[j] = false;
+                at[v].clear();
+                let ends = &mut at[w];
+                ends.retain(|&k| k != j);
+                ends.push(i);
+                ends.sort_unstable();
+                joined = true;
+            }
+        }
+        let mut k = 0;
+        self.edges.retain(|_| {
+            k += 1;
+            alive[k - 1]
+        });
         // Renumber the vertices still in use, in their order.
         let mut used = vec![false; self.points.len()];
         for e in &self.edges {
