@@ -54,6 +54,21 @@ impl Pattern {
         dof: Vec<usize>,
         n: usize,
     ) -> Result<Pattern, CoreError> {
+        Pattern::with_couplings(model, x, dof, n, &[])
+    }
+
+    /// [`Pattern::new`] with room for the vertex pairs `couplings` as well (contact pairs,
+    /// whose Hessians [`Pattern::add_element`] adds).
+    ///
+    /// # Errors
+    /// As [`Pattern::new`].
+    pub fn with_couplings(
+        model: &ShellModel,
+        x: &[Vec3],
+        dof: Vec<usize>,
+        n: usize,
+        couplings: &[(usize, usize)],
+    ) -> Result<Pattern, CoreError> {
         let mut rec = Recorder { elems: Vec::new() };
         model.eval(x, Eval::Gradient, &mut rec)?;
         // Column sets (lower triangle) from vertex adjacency.
@@ -77,6 +92,18 @@ impl Pattern {
                             }
                         }
                     }
+                }
+            }
+        }
+        for &(a, b) in couplings {
+            let (da, db) = (dof[a], dof[b]);
+            if da == usize::MAX || db == usize::MAX {
+                continue;
+            }
+            let (lo, hi) = (da.min(db), da.max(db));
+            for c in 0..3 {
+                for r in 0..3 {
+                    cols[lo + c].push(hi + r);
                 }
             }
         }
@@ -155,6 +182,62 @@ impl Pattern {
     /// Number of stored (lower-triangle) entries.
     pub fn nnz(&self) -> usize {
         self.row_idx.len()
+    }
+
+    /// The value index of lower-triangle entry `(row, col)` (`row ≥ col`), if stored.
+    fn entry(&self, row: usize, col: usize) -> Option<usize> {
+        let s = &self.row_idx[self.col_ptr[col]..self.col_ptr[col + 1]];
+        s.binary_search(&row).ok().map(|i| self.col_ptr[col] + i)
+    }
+
+    /// True when the Hessian has room for the coupling of vertices `a` and `b` (always, when
+    /// one of them is pinned).
+    pub fn couples(&self, a: usize, b: usize) -> bool {
+        let (da, db) = (self.dof[a], self.dof[b]);
+        da == usize::MAX || db == usize::MAX || self.entry(da.max(db), da.min(db)).is_some()
+    }
+
+    /// Adds an element that is not one of the model's (a contact pair) into `values` and
+    /// `grad`: its gradient over `verts` (vertex-major) and dense Hessian (column-major).
+    /// Entries the pattern has no room for are dropped; returns how many were.
+    pub fn add_element(
+        &self,
+        values: &mut [f64],
+        grad: &mut [f64],
+        verts: &[usize],
+        g: &[f64],
+        h: &[f64],
+    ) -> usize {
+        let m = 3 * verts.len();
+        let mut dropped = 0;
+        for (a, &va) in verts.iter().enumerate() {
+            let da = self.dof[va];
+            if da == usize::MAX {
+                continue;
+            }
+            for c in 0..3 {
+                grad[da + c] += g[3 * a + c];
+            }
+            for (b, &vb) in verts.iter().enumerate() {
+                let db = self.dof[vb];
+                if db == usize::MAX {
+                    continue;
+                }
+                for r in 0..3 {
+                    for c in 0..3 {
+                        let (gr, gc) = (da + r, db + c);
+                        if gr < gc {
+                            continue;
+                        }
+                        match self.entry(gr, gc) {
+                            Some(k) => values[k] += h[(3 * b + c) * m + 3 * a + r],
+                            None => dropped += 1,
+                        }
+                    }
+                }
+            }
+        }
+        dropped
     }
 
     /// True when `model` still has the elements this pattern was built for.

@@ -39,6 +39,24 @@ pub struct StepDiagnostics {
     pub factor_seconds: f64,
     /// Seconds in triangular solves and CG.
     pub solve_seconds: f64,
+    /// Contact pairs within the barrier's reach at the end of the step.
+    pub contact_pairs: usize,
+    /// The smallest gap (distance minus thickness) among the candidate contact pairs at the
+    /// end of the step (m); `+∞` with contact off or no candidates.
+    pub contact_min_gap: f64,
+    /// Contact barrier energy at the end of the step (J).
+    pub contact_energy: f64,
+    /// Newton steps shortened by continuous collision detection.
+    pub contact_caps: usize,
+    /// Contact Hessian entries the sparsity pattern had no room for (their iteration used a
+    /// Hessian without them; the pattern grows at the next sub-step).
+    pub contact_dropped: usize,
+    /// Seconds in the contact broad phase.
+    pub broad_seconds: f64,
+    /// Seconds in contact barrier energies and derivatives.
+    pub barrier_seconds: f64,
+    /// Seconds in continuous collision detection.
+    pub ccd_seconds: f64,
 }
 
 impl StepDiagnostics {

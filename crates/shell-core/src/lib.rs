@@ -25,6 +25,7 @@
 pub mod assembly;
 mod clamp;
 mod constraints;
+pub mod contact;
 mod diagnostics;
 pub mod energy;
 mod error;

@@ -8,6 +8,7 @@
 
 use super::params::HessianChoice;
 use crate::assembly::{sym_matvec, Assembler, Pattern};
+use crate::contact::{ContactEval, ContactSet};
 use crate::linsolve::{LinearOptions, LinearSolver, SolveError};
 use crate::{CoreError, EnergyBreakdown, Eval, Hessian, NullSink, ShellModel, Vec3};
 
@@ -35,6 +36,12 @@ pub trait StepLimiter {
     fn max_step(&mut self, x: &[Vec3], dx: &[Vec3]) -> f64;
 }
 
+/// What caps a Newton step: the caller's limiter and the contact's collision detection.
+struct Guards<'a> {
+    limiter: &'a mut dyn StepLimiter,
+    contact: Option<&'a mut ContactSet>,
+}
+
 /// Allows every step.
 pub struct NoLimit;
 
@@ -59,6 +66,12 @@ pub struct NewtonReport {
     pub assembly_seconds: f64,
     /// Seconds evaluating the potential at line-search trial points.
     pub line_search_seconds: f64,
+    /// Contact at the last assembly (zeros without contact).
+    pub contact: ContactEval,
+    /// Line searches whose first trial continuous collision detection shortened.
+    pub contact_caps: usize,
+    /// Contact Hessian entries the sparsity pattern had no room for (dropped).
+    pub contact_dropped: usize,
 }
 
 /// Buffers of the Newton loop, sized for one pattern.
@@ -256,7 +269,9 @@ pub(crate) fn minimize(
     x: &mut [Vec3],
     sys: &mut LinearSystem,
     limiter: &mut dyn StepLimiter,
+    contact: Option<&mut ContactSet>,
 ) -> Result<NewtonReport, NewtonFailure> {
+    let mut guards = Guards { limiter, contact };
     let mut rep = NewtonReport::default();
     let mut projected = set.hessian == HessianChoice::Fixed(Hessian::Projected);
     let damping_rows = if p.objective.stiffness_damping > 0.0 {
@@ -273,7 +288,10 @@ pub(crate) fn minimize(
         } else {
             Hessian::Exact
         };
-        let phi = assemble(p, x, hessian, sys.buffers, &mut tmp2, &mut rep)?;
+        let mut phi = assemble(p, x, hessian, sys.buffers, &mut tmp2, &mut rep)?;
+        if let Some(c) = guards.contact.as_deref_mut() {
+            phi += assemble_contact(p.pattern, c, x, hessian, sys.buffers, &mut rep);
+        }
         if !phi.is_finite() {
             return Err(NewtonFailure::NonFinitePotential {
                 iteration: it + 1,
@@ -287,7 +305,7 @@ pub(crate) fn minimize(
         }
         let buf = &mut *sys.buffers;
         let step_max = max_abs(&buf.dx);
-        if step_max <= tol {
+        if step_max <= tol && guards.contact.is_none() {
             apply(p.pattern, x, &buf.dx, 1.0);
             return Ok(rep);
         }
@@ -301,7 +319,7 @@ pub(crate) fn minimize(
             step_max,
             tol,
         };
-        let Some(alpha) = search.run(p, x, buf, &mut tmp2, limiter, &mut rep) else {
+        let Some(alpha) = search.run(p, x, buf, &mut tmp2, &mut guards, &mut rep) else {
             if step_max <= 100.0 * tol {
                 // Converged to rounding: the direction is below what Φ can resolve.
                 return Ok(rep);
@@ -309,6 +327,9 @@ pub(crate) fn minimize(
             return Err(NewtonFailure::LineSearch { iteration: it + 1 });
         };
         x.copy_from_slice(&buf.trial);
+        if step_max <= tol {
+            return Ok(rep);
+        }
         // Only a small full Newton step means convergence; a short step after backtracking
         // only means the model is strongly nonlinear here.
         if alpha == 1.0 && step_max <= 10.0 * tol {
@@ -348,6 +369,29 @@ fn assemble(
             &mut buf.tmp,
             tmp2,
         ))
+}
+
+/// Adds the contact barrier's gradient and Hessian at `x` into the buffers; returns its
+/// energy. Contact Hessians are always the projected (positive-semidefinite) kind under
+/// [`Hessian::Projected`], exact otherwise.
+fn assemble_contact(
+    pat: &Pattern,
+    contact: &mut ContactSet,
+    x: &[Vec3],
+    hessian: Hessian,
+    buf: &mut Buffers,
+    rep: &mut NewtonReport,
+) -> f64 {
+    let t0 = std::time::Instant::now();
+    let mut dropped = 0;
+    let (values, grad) = (&mut buf.values, &mut buf.grad);
+    let ce = contact.eval(x, Some(hessian), |verts, pe| {
+        dropped += pat.add_element(values, grad, &verts, pe.grad.as_slice(), pe.hess.as_slice());
+    });
+    rep.assembly_seconds += t0.elapsed().as_secs_f64();
+    rep.contact = ce;
+    rep.contact_dropped += dropped;
+    ce.energy
 }
 
 /// The Newton direction of one iteration.
@@ -409,7 +453,7 @@ impl LineSearch {
         x: &[Vec3],
         buf: &mut Buffers,
         tmp2: &mut [f64],
-        limiter: &mut dyn StepLimiter,
+        guards: &mut Guards,
         rep: &mut NewtonReport,
     ) -> Option<f64> {
         for (v, &d) in p.pattern.dof.iter().enumerate() {
@@ -419,7 +463,22 @@ impl LineSearch {
                 Vec3::new(buf.dx[d], buf.dx[d + 1], buf.dx[d + 2])
             };
         }
-        let mut alpha = limiter.max_step(x, &buf.step3).clamp(0.0, 1.0);
+        let mut alpha = guards.limiter.max_step(x, &buf.step3).clamp(0.0, 1.0);
+        if let Some(c) = guards.contact.as_deref_mut() {
+            // The candidates of the whole step: they serve its collision check, its trial
+            // points and the next iteration's assembly (which lies on this segment).
+            buf.trial.copy_from_slice(x);
+            apply(p.pattern, &mut buf.trial, &buf.dx, 1.0);
+            c.update(x, &buf.trial);
+            let cap = c.max_step(x, &buf.step3);
+            if cap < alpha {
+                alpha = cap;
+                rep.contact_caps += 1;
+            }
+            if alpha == 0.0 {
+                return None;
+            }
+        }
         for _ in 0..40 {
             buf.trial.copy_from_slice(x);
             apply(p.pattern, &mut buf.trial, &buf.dx, alpha);
@@ -430,7 +489,11 @@ impl LineSearch {
                 .model
                 .eval(&buf.trial, Eval::Gradient, &mut NullSink)
                 .map(|e| e.total())
-                .unwrap_or(f64::INFINITY);
+                .unwrap_or(f64::INFINITY)
+                + guards
+                    .contact
+                    .as_deref_mut()
+                    .map_or(0.0, |c| c.eval(&buf.trial, None, |_, _| {}).energy);
             rep.line_search_seconds += t1.elapsed().as_secs_f64();
             let phi_trial = e_trial
                 + quadratic(

@@ -1,5 +1,6 @@
 //! Solver parameters: integrator, damping, tolerances, sub-step control.
 
+use crate::contact::ContactParams;
 use crate::linsolve::LinearOptions;
 use crate::Hessian;
 
@@ -121,6 +122,9 @@ pub struct SolverParams {
     pub hessian: HessianChoice,
     /// The linear solver.
     pub linear: LinearOptions,
+    /// Paper–paper contact ([`crate::contact`]): `None` lets layers pass through each other.
+    /// Implicit integrators only.
+    pub contact: Option<ContactParams>,
 }
 
 /// How Newton picks the element Hessians ([`crate::Hessian`]) of a sub-step.
@@ -160,6 +164,7 @@ impl SolverParams {
             blowup_factor: 100.0,
             hessian: HessianChoice::default(),
             linear: LinearOptions::default(),
+            contact: None,
         }
     }
 
@@ -186,6 +191,15 @@ impl SolverParams {
             if !(a > 0.0 && a.is_finite()) {
                 return Err(format!(
                     "max_angle_step must be positive and finite, got {a} rad"
+                ));
+            }
+        }
+        if let Some(c) = &self.contact {
+            c.validate()?;
+            if self.integrator.is_explicit() {
+                return Err(format!(
+                    "contact needs an implicit integrator, not {}",
+                    self.integrator.name()
                 ));
             }
         }

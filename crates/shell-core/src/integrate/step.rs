@@ -10,6 +10,7 @@ use super::newton::{
 use super::params::{Integrator, SolverParams};
 use crate::assembly::{Assembler, Pattern};
 use crate::constraints::Pins;
+use crate::contact::{ContactSet, Intersection};
 use crate::diagnostics::StepDiagnostics;
 use crate::linsolve::{LinearSolver, SolveError};
 use crate::schedule::Schedule;
@@ -38,6 +39,14 @@ pub enum StepError {
     /// The linear solver could not be set up for the pattern.
     #[error(transparent)]
     Linear(#[from] SolveError),
+    /// The state at the start of the step already passes through itself (contact on).
+    #[error("the state at t = {t:.6} s intersects itself: {intersection}")]
+    Intersects {
+        /// Its time.
+        t: f64,
+        /// The first offending pair.
+        intersection: Intersection,
+    },
 }
 
 /// Why one sub-step was rejected.
@@ -58,6 +67,9 @@ pub enum SubstepFailure {
         /// The energy (J).
         energy: f64,
     },
+    /// Pins moved to their new targets would take the sheet through itself.
+    #[error("moving the pins to their targets would pass the sheet through itself")]
+    PinsCross,
     /// Elastic + kinetic energy grew by more than the blow-up factor allows.
     #[error("energy grew from {before:.3e} J to {after:.3e} J in one sub-step (blow-up)")]
     BlowUp {
@@ -79,6 +91,9 @@ pub struct Workspace {
     buffers: Option<Buffers>,
     masses: Vec<f64>,
     substep: Option<f64>,
+    contact: Option<ContactSet>,
+    /// Vertex pairs the pattern has room for beyond the model's elements (contact).
+    couplings: Vec<(usize, usize)>,
     /// Patterns built so far (each new topology or pin set builds one).
     pub patterns_built: usize,
 }
@@ -96,24 +111,76 @@ impl Workspace {
         self.buffers = None;
     }
 
-    fn prepare(&mut self, model: &ShellModel, pins: &Pins, x: &[Vec3]) -> Result<(), StepError> {
+    fn prepare(
+        &mut self,
+        params: &SolverParams,
+        model: &ShellModel,
+        pins: &Pins,
+        x: &[Vec3],
+    ) -> Result<(), StepError> {
         let n = model.n_vertices();
         let pinned: Vec<bool> = (0..n).map(|v| pins.is_pinned(v)).collect();
-        let fresh = match &self.pattern {
-            Some(p) => p.dof.len() == n && pinned == self.pinned && p.matches(model),
+        let same_model = match &self.pattern {
+            Some(p) => p.dof.len() == n && p.matches(model),
             None => false,
         };
-        if !fresh {
+        if !same_model {
+            self.couplings.clear();
+        }
+        match (&params.contact, &self.contact) {
+            (None, _) => self.contact = None,
+            (Some(c), Some(set)) if set.matches(model) && set.params() == c => {}
+            (Some(c), _) => {
+                self.contact = Some(ContactSet::new(model, c).map_err(StepError::Invalid)?);
+            }
+        }
+        if !(same_model && pinned == self.pinned) {
+            self.build_pattern(model, pins, x)?;
+        }
+        self.masses = model.lumped_masses();
+        Ok(())
+    }
+
+    /// Makes room in the pattern for every coupling of `needed` it lacks (rebuilding it and
+    /// the symbolic factorisation, keeping the couplings it had unless they outnumber the
+    /// needed ones twice).
+    fn ensure_couplings(
+        &mut self,
+        model: &ShellModel,
+        pins: &Pins,
+        x: &[Vec3],
+        needed: &[(usize, usize)],
+    ) -> Result<(), StepError> {
+        let pat = self.pattern.as_ref().expect("prepared");
+        if needed.iter().all(|&(a, b)| pat.couples(a, b)) {
+            return Ok(());
+        }
+        if self.couplings.len() > 2 * needed.len() {
+            self.couplings.clear();
+        }
+        self.couplings.extend_from_slice(needed);
+        self.couplings.sort_unstable();
+        self.couplings.dedup();
+        self.build_pattern(model, pins, x)
+    }
+
+    fn build_pattern(
+        &mut self,
+        model: &ShellModel,
+        pins: &Pins,
+        x: &[Vec3],
+    ) -> Result<(), StepError> {
+        let n = model.n_vertices();
+        {
             let (dof, nd) = pins.dof_map(n);
-            let pat = Pattern::new(model, x, dof, nd)?;
+            let pat = Pattern::with_couplings(model, x, dof, nd, &self.couplings)?;
             let solver = LinearSolver::new(&pat)?;
             self.buffers = Some(Buffers::new(&pat, n));
             self.pattern = Some(pat);
             self.solver = Some(solver);
-            self.pinned = pinned;
+            self.pinned = (0..n).map(|v| pins.is_pinned(v)).collect();
             self.patterns_built += 1;
         }
-        self.masses = model.lumped_masses();
         Ok(())
     }
 }
@@ -178,15 +245,27 @@ pub fn step_with(
             "the state holds NaN or infinite values".into(),
         ));
     }
-    ws.prepare(model, pins, &state.x)?;
+    ws.prepare(params, model, pins, &state.x)?;
+    if let Some(c) = ws.contact.as_mut() {
+        c.rebuild_trees();
+        c.update(&state.x, &state.x);
+        if let Some(intersection) = c.intersection(&state.x) {
+            return Err(StepError::Intersects {
+                t: state.t,
+                intersection,
+            });
+        }
+    }
     let t_end = state.t + dt;
     let min_h = dt * params.min_substep_fraction;
     let mut h = ws.substep.unwrap_or(dt).min(dt);
     let mut diag = StepDiagnostics {
         dt,
         min_substep: f64::INFINITY,
+        contact_min_gap: f64::INFINITY,
         ..StepDiagnostics::default()
     };
+    let times0 = ws.contact.as_ref().map(|c| c.times).unwrap_or_default();
     let stats0 = ws.solver.as_ref().map(|s| s.stats).unwrap_or_default();
     let floor = 1e-6 * model.material().bending_stiffness();
     while state.t < t_end - 1e-12 * dt {
@@ -207,6 +286,8 @@ pub fn step_with(
                 diag.line_search_steps += rep.backtracks;
                 diag.assembly_seconds += rep.assembly_seconds;
                 diag.line_search_seconds += rep.line_search_seconds;
+                diag.contact_caps += rep.contact_caps;
+                diag.contact_dropped += rep.contact_dropped;
                 if params.adaptive && rep.iterations <= 4 {
                     h = (2.0 * h).min(dt);
                 }
@@ -246,6 +327,16 @@ pub fn step_with(
         })
         .fold(0.0, f64::max);
     diag.kinetic = state.kinetic_energy(&ws.masses);
+    if let Some(c) = ws.contact.as_mut() {
+        let ce = c.eval(&state.x, None, |_, _| {});
+        diag.contact_pairs = ce.active;
+        diag.contact_min_gap = ce.min_gap;
+        diag.contact_energy = ce.energy;
+        let t = c.times;
+        diag.broad_seconds = t.broad - times0.broad;
+        diag.barrier_seconds = t.barrier - times0.barrier;
+        diag.ccd_seconds = t.ccd - times0.ccd;
+    }
     Ok(diag)
 }
 
@@ -279,12 +370,24 @@ fn substep(
     // sheet shows up as elastic energy at the old positions.
     schedule.apply(model, t1)?;
     // Pins that moved since the last step jump to their targets now (a prescribed
-    // displacement, not motion to integrate); pinned vertices carry no velocity.
+    // displacement, not motion to integrate); pinned vertices carry no velocity. With
+    // contact, the jump must not pass the sheet through itself.
+    let before_pins = ws.contact.is_some().then(|| state.x.clone());
     for v in 0..state.len() {
         if let Some(t) = pins.target(v) {
             state.x[v] = t;
             state.v[v] = Vec3::zeros();
             state.a[v] = Vec3::zeros();
+        }
+    }
+    if let (Some(x0), Some(c)) = (before_pins, ws.contact.as_mut()) {
+        if x0 != state.x {
+            let dx: Vec<Vec3> = state.x.iter().zip(&x0).map(|(a, b)| a - b).collect();
+            c.update(&x0, &state.x);
+            if c.max_step(&x0, &dx) < 1.0 {
+                state.x = x0;
+                return Err(SubstepFailure::PinsCross);
+            }
         }
     }
     let masses = ws.masses.clone();
@@ -396,16 +499,19 @@ fn implicit_substep(
     limiter: &mut dyn StepLimiter,
 ) -> Result<NewtonReport, SubstepFailure> {
     let n = state.len();
-    let pat = ws.pattern.as_ref().expect("prepared");
-    let obj = objective(params, model, state, pat, h)?;
     let x_old = state.x.clone();
     // Start from the inertial prediction (static: the current shape); pins at their targets.
-    let mut x = obj.x_hat.clone();
+    let mut x = x_hat(params, state, h);
     for (v, xv) in x.iter_mut().enumerate() {
         if let Some(t) = pins.target(v) {
             *xv = t;
         }
     }
+    if ws.contact.is_some() {
+        x = contact_start(ws, model, pins, &x_old, x)?;
+    }
+    let pat = ws.pattern.as_ref().expect("prepared");
+    let obj = objective(params, model, state, pat, h)?;
     let problem = Problem {
         model,
         objective: &obj,
@@ -422,7 +528,14 @@ fn implicit_substep(
         solver: ws.solver.as_mut().expect("prepared"),
         buffers: ws.buffers.as_mut().expect("prepared"),
     };
-    let rep = minimize(&problem, &settings, &mut x, &mut system, limiter)?;
+    let rep = minimize(
+        &problem,
+        &settings,
+        &mut x,
+        &mut system,
+        limiter,
+        ws.contact.as_mut(),
+    )?;
     // Velocities and accelerations from the new positions.
     for v in 0..n {
         let (vn, an) = match params.integrator {
@@ -449,6 +562,45 @@ fn implicit_substep(
     }
     state.x = x;
     Ok(rep)
+}
+
+/// The inertial prediction x̂ of the integrator (the current shape for quasi-static).
+fn x_hat(params: &SolverParams, state: &State, h: f64) -> Vec<Vec3> {
+    let n = state.len();
+    match params.integrator {
+        Integrator::Newmark { beta, .. } => (0..n)
+            .map(|v| state.x[v] + h * state.v[v] + h * h * (0.5 - beta) * state.a[v])
+            .collect(),
+        Integrator::QuasiStatic => state.x.clone(),
+        _ => (0..n).map(|v| state.x[v] + h * state.v[v]).collect(),
+    }
+}
+
+/// Newton's start under contact: the prediction `x_pred`, or as far towards it from the
+/// current (collision-free) positions `x0` as keeps every pair apart. The candidates found
+/// here cover a motion twice as long, and the pattern gets room for their couplings.
+fn contact_start(
+    ws: &mut Workspace,
+    model: &ShellModel,
+    pins: &Pins,
+    x0: &[Vec3],
+    x_pred: Vec<Vec3>,
+) -> Result<Vec<Vec3>, SubstepFailure> {
+    let c = ws.contact.as_mut().expect("contact on");
+    let dx: Vec<Vec3> = x_pred.iter().zip(x0).map(|(a, b)| a - b).collect();
+    let far: Vec<Vec3> = x0.iter().zip(&dx).map(|(a, d)| a + 2.0 * d).collect();
+    c.update(x0, &far);
+    let alpha = c.max_step(x0, &dx);
+    let couplings = c.couplings();
+    ws.ensure_couplings(model, pins, x0, &couplings)
+        .map_err(|e| match e {
+            StepError::Model(m) => SubstepFailure::Model(m),
+            other => SubstepFailure::Model(CoreError::InvalidOption(other.to_string())),
+        })?;
+    if alpha >= 1.0 {
+        return Ok(x_pred);
+    }
+    Ok(x0.iter().zip(&dx).map(|(a, d)| a + alpha * d).collect())
 }
 
 /// Mean rest edge length of the model's faces (the length scale of tolerances).

@@ -1,0 +1,164 @@
+//! Broad phase: which pairs of primitives can come within reach of each other during a
+//! motion, from bounding-volume hierarchies (parry's [`Bvh`]) over the faces and edges.
+//!
+//! Each primitive's box bounds its vertices at both ends of a straight motion (so every
+//! point in between), inflated by the barrier's reach. Boxes are refitted in place between
+//! queries (the trees' topology is built once per mesh), and each vertex and edge queries one
+//! tree: `O(n log n)` for `n` primitives when the boxes overlap only locally.
+
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::math::Vector;
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhWorkspace};
+
+use crate::Vec3;
+
+/// The two trees and the boxes last fitted.
+#[derive(Clone, Default)]
+pub struct BroadPhase {
+    faces: Option<Bvh>,
+    edges: Option<Bvh>,
+    workspace: BvhWorkspace,
+    face_boxes: Vec<Aabb>,
+    edge_boxes: Vec<Aabb>,
+    vertex_boxes: Vec<Aabb>,
+}
+
+/// Candidate pairs, each sorted (vertex, face) and (edge, edge) with the first edge the lower.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Candidates {
+    /// Vertex against face.
+    pub point_triangle: Vec<(usize, usize)>,
+    /// Edge against edge (first < second).
+    pub edge_edge: Vec<(usize, usize)>,
+}
+
+impl Candidates {
+    /// Number of pairs.
+    pub fn len(&self) -> usize {
+        self.point_triangle.len() + self.edge_edge.len()
+    }
+    /// True when there are none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+fn swept_box(points: impl Iterator<Item = Vec3>, inflate: f64) -> Aabb {
+    let mut lo = Vec3::repeat(f64::INFINITY);
+    let mut hi = Vec3::repeat(f64::NEG_INFINITY);
+    for p in points {
+        lo = lo.inf(&p);
+        hi = hi.sup(&p);
+    }
+    Aabb::new(
+        Vector::new(lo.x - inflate, lo.y - inflate, lo.z - inflate),
+        Vector::new(hi.x + inflate, hi.y + inflate, hi.z + inflate),
+    )
+}
+
+impl BroadPhase {
+    /// An empty broad phase (trees are built on the first query).
+    pub fn new() -> BroadPhase {
+        BroadPhase::default()
+    }
+
+    /// Pairs whose primitives' swept boxes overlap over the motion from `x0` to `x1`, each
+    /// box inflated by `reach / 2` (so two primitives closer than `reach` at some point of
+    /// the motion always overlap). Pairs that share a vertex are left out; `keep` filters
+    /// the rest (point–triangle, edge–edge).
+    pub fn candidates(
+        &mut self,
+        faces: &[[usize; 3]],
+        edges: &[[usize; 2]],
+        x0: &[Vec3],
+        x1: &[Vec3],
+        reach: f64,
+        mut keep: impl FnMut(Pair) -> bool,
+    ) -> Candidates {
+        let r = 0.5 * reach;
+        let boxes = |vs: &mut dyn Iterator<Item = usize>| {
+            let pts: Vec<Vec3> = vs.flat_map(|v| [x0[v], x1[v]]).collect();
+            swept_box(pts.into_iter(), r)
+        };
+        self.face_boxes.clear();
+        self.face_boxes
+            .extend(faces.iter().map(|f| boxes(&mut f.iter().copied())));
+        self.edge_boxes.clear();
+        self.edge_boxes
+            .extend(edges.iter().map(|e| boxes(&mut e.iter().copied())));
+        self.vertex_boxes.clear();
+        self.vertex_boxes
+            .extend((0..x0.len()).map(|v| boxes(&mut std::iter::once(v))));
+        refit(&mut self.faces, &self.face_boxes, &mut self.workspace);
+        refit(&mut self.edges, &self.edge_boxes, &mut self.workspace);
+        let mut out = Candidates::default();
+        let face_tree = self.faces.as_ref().expect("fitted");
+        let mut used = vec![false; x0.len()];
+        for f in faces {
+            for &v in f {
+                used[v] = true;
+            }
+        }
+        for (v, b) in self.vertex_boxes.iter().enumerate() {
+            if !used[v] {
+                continue;
+            }
+            for f in face_tree.intersect_aabb(b) {
+                let f = f as usize;
+                if !faces[f].contains(&v) && keep(Pair::PointTriangle { vertex: v, face: f }) {
+                    out.point_triangle.push((v, f));
+                }
+            }
+        }
+        let edge_tree = self.edges.as_ref().expect("fitted");
+        for (a, b) in self.edge_boxes.iter().enumerate() {
+            for e in edge_tree.intersect_aabb(b) {
+                let e = e as usize;
+                if e <= a {
+                    continue;
+                }
+                let (ea, eb) = (edges[a], edges[e]);
+                let shared = ea.iter().any(|v| eb.contains(v));
+                if !shared && keep(Pair::EdgeEdge { a, b: e }) {
+                    out.edge_edge.push((a, e));
+                }
+            }
+        }
+        // Traversal order depends on the trees: sorting makes the sums that follow, and so
+        // every result, independent of it.
+        out.point_triangle.sort_unstable();
+        out.edge_edge.sort_unstable();
+        out
+    }
+}
+
+/// One candidate pair, by primitive index.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum Pair {
+    /// Vertex against face.
+    PointTriangle {
+        /// The vertex.
+        vertex: usize,
+        /// The face.
+        face: usize,
+    },
+    /// Edge against edge.
+    EdgeEdge {
+        /// The first edge.
+        a: usize,
+        /// The second edge.
+        b: usize,
+    },
+}
+
+fn refit(tree: &mut Option<Bvh>, boxes: &[Aabb], ws: &mut BvhWorkspace) {
+    match tree {
+        Some(t) if t.leaf_count() as usize == boxes.len() => {
+            for (i, b) in boxes.iter().enumerate() {
+                t.insert_or_update_partially(*b, i as u32, 0.0);
+            }
+            t.refit(ws);
+        }
+        _ => *tree = Some(Bvh::from_leaves(BvhBuildStrategy::Binned, boxes)),
+    }
+}

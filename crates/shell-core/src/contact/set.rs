@@ -1,0 +1,299 @@
+//! The contact pairs of one sheet: its primitives, the candidates of the current motion, and
+//! their energy, derivatives and collision-free step.
+
+use std::collections::BTreeSet;
+
+use super::barrier::{pair_energy, Barrier, Mollifier, PairEnergy};
+use super::broad::{BroadPhase, Candidates, Pair};
+use super::ccd::{time_of_impact, PairShape};
+use super::distance::{edge_edge_type, point_triangle_type, squared_distance};
+use super::params::ContactParams;
+use crate::{Hessian, Material, ShellModel, Vec3};
+
+/// Two primitives closer than the paper's thickness (or crossing) where none may be.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{pair} are {distance:.3e} m apart, closer than the paper's thickness {thickness:.3e} m (the sheet intersects itself)")]
+pub struct Intersection {
+    /// The pair, in words (vertex and face, or two edges, with their vertices).
+    pub pair: String,
+    /// Their distance (m).
+    pub distance: f64,
+    /// The thickness (m).
+    pub thickness: f64,
+}
+
+/// What one evaluation of the contact energy found.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct ContactEval {
+    /// The barrier energy (J).
+    pub energy: f64,
+    /// Pairs within the barrier's reach.
+    pub active: usize,
+    /// The smallest gap (distance minus thickness) among the candidates (m); `+∞` without
+    /// candidates.
+    pub min_gap: f64,
+}
+
+/// Seconds spent by part.
+#[derive(Copy, Clone, Debug, Default, PartialEq)]
+pub struct ContactTimes {
+    /// Broad phase (box fitting and tree queries).
+    pub broad: f64,
+    /// Barrier energies, gradients, Hessians.
+    pub barrier: f64,
+    /// Continuous collision detection.
+    pub ccd: f64,
+}
+
+/// The sheet's primitives and the current candidate pairs.
+#[derive(Clone)]
+pub struct ContactSet {
+    params: ContactParams,
+    barrier: Barrier,
+    faces: Vec<[usize; 3]>,
+    edges: Vec<[usize; 2]>,
+    rest: Vec<Vec3>,
+    broad: BroadPhase,
+    candidates: Candidates,
+    /// Time spent so far, by part.
+    pub times: ContactTimes,
+}
+
+impl ContactSet {
+    /// The primitives of `model`'s faces, with the barrier of `params` for `material`.
+    ///
+    /// # Errors
+    /// A message naming a bad parameter.
+    pub fn new(model: &ShellModel, params: &ContactParams) -> Result<ContactSet, String> {
+        let barrier = params.barrier(model.material())?;
+        let faces = model.faces().to_vec();
+        let mut edges = BTreeSet::new();
+        for f in &faces {
+            for i in 0..3 {
+                let (a, b) = (f[i], f[(i + 1) % 3]);
+                edges.insert([a.min(b), a.max(b)]);
+            }
+        }
+        Ok(ContactSet {
+            params: *params,
+            barrier,
+            faces,
+            edges: edges.into_iter().collect(),
+            rest: model.rest_positions().to_vec(),
+            broad: BroadPhase::new(),
+            candidates: Candidates::default(),
+            times: ContactTimes::default(),
+        })
+    }
+
+    /// The options it was built with.
+    pub fn params(&self) -> &ContactParams {
+        &self.params
+    }
+
+    /// The barrier in use.
+    pub fn barrier(&self) -> &Barrier {
+        &self.barrier
+    }
+
+    /// True when this set was built for `model`'s faces.
+    pub fn matches(&self, model: &ShellModel) -> bool {
+        self.faces == model.faces() && self.rest.len() == model.n_vertices()
+    }
+
+    /// The current candidates.
+    pub fn candidates(&self) -> &Candidates {
+        &self.candidates
+    }
+
+    /// Forgets the trees' layout: the next [`ContactSet::update`] builds them anew (once per
+    /// step, as a folding sheet changes shape too much for refitting alone to stay tight).
+    pub fn rebuild_trees(&mut self) {
+        self.broad = BroadPhase::new();
+    }
+
+    /// Finds the pairs that can come within reach during the straight motion `x0 → x1`.
+    /// Pairs within reach in the flat sheet (neighbours that share no vertex, or the two
+    /// sides of a cut) are left out: the membrane, not contact, keeps those apart.
+    pub fn update(&mut self, x0: &[Vec3], x1: &[Vec3]) {
+        let t0 = std::time::Instant::now();
+        let reach = self.barrier.reach();
+        let (faces, edges, rest) = (&self.faces, &self.edges, &self.rest);
+        self.candidates = self.broad.candidates(faces, edges, x0, x1, reach, |pair| {
+            let x = pair_points(faces, edges, pair, rest);
+            pair_distance(pair, &x) >= reach
+        });
+        self.times.broad += t0.elapsed().as_secs_f64();
+    }
+
+    fn pairs(&self) -> impl Iterator<Item = Pair> + '_ {
+        let c = &self.candidates;
+        c.point_triangle
+            .iter()
+            .map(|&(vertex, face)| Pair::PointTriangle { vertex, face })
+            .chain(c.edge_edge.iter().map(|&(a, b)| Pair::EdgeEdge { a, b }))
+    }
+
+    /// The four vertices of a pair (vertex order of [`super::distance`]).
+    pub fn pair_vertices(&self, pair: Pair) -> [usize; 4] {
+        pair_vertices(&self.faces, &self.edges, pair)
+    }
+
+    /// Vertex couplings of the current candidates (`a < b`), which a sparse Hessian needs
+    /// room for.
+    pub fn couplings(&self) -> Vec<(usize, usize)> {
+        let mut out = Vec::new();
+        for pair in self.pairs() {
+            let v = self.pair_vertices(pair);
+            for i in 0..4 {
+                for j in i + 1..4 {
+                    out.push((v[i].min(v[j]), v[i].max(v[j])));
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// The barrier energy of the candidates at `x`. With `hessian` `Some`, each active pair
+    /// is handed to `sink` with its vertices, gradient and Hessian (the projected kind made
+    /// positive-semidefinite); with `None` only energies are computed and `sink` is not
+    /// called.
+    pub fn eval(
+        &mut self,
+        x: &[Vec3],
+        hessian: Option<Hessian>,
+        mut sink: impl FnMut([usize; 4], &PairEnergy),
+    ) -> ContactEval {
+        let t0 = std::time::Instant::now();
+        let mut out = ContactEval {
+            min_gap: f64::INFINITY,
+            ..ContactEval::default()
+        };
+        let pairs: Vec<Pair> = self.pairs().collect();
+        for pair in pairs {
+            let v = self.pair_vertices(pair);
+            let xs = v.map(|i| x[i]);
+            let (ty, mollifier) = match pair {
+                Pair::PointTriangle { .. } => {
+                    (point_triangle_type(&xs[0], &xs[1], &xs[2], &xs[3]), None)
+                }
+                Pair::EdgeEdge { .. } => {
+                    let la = (self.rest[v[1]] - self.rest[v[0]]).norm();
+                    let lb = (self.rest[v[3]] - self.rest[v[2]]).norm();
+                    (
+                        edge_edge_type(&xs[0], &xs[1], &xs[2], &xs[3]),
+                        Some(Mollifier::from_rest_lengths(la, lb)),
+                    )
+                }
+            };
+            let gap = squared_distance(ty, &xs).sqrt() - self.barrier.thickness;
+            out.min_gap = out.min_gap.min(gap);
+            if gap >= self.barrier.range {
+                continue;
+            }
+            let Some(kind) = hessian else {
+                let m = mollifier.map_or(1.0, |m| m.value(edge_cross_squared(&xs)));
+                out.energy += m * self.barrier.scalar(gap).0;
+                out.active += 1;
+                continue;
+            };
+            let project = kind == Hessian::Projected;
+            if let Some(pe) = pair_energy(&self.barrier, ty, mollifier, &xs, true, project) {
+                out.energy += pe.energy;
+                out.active += 1;
+                sink(v, &pe);
+            }
+        }
+        self.times.barrier += t0.elapsed().as_secs_f64();
+        out
+    }
+
+    /// The largest fraction of the step `dx` from `x` (1 at most) that keeps every candidate
+    /// pair apart (continuous collision detection over the candidates, which must cover the
+    /// motion: [`ContactSet::update`] with `x` and `x + dx`).
+    pub fn max_step(&mut self, x: &[Vec3], dx: &[Vec3]) -> f64 {
+        let t0 = std::time::Instant::now();
+        let mut t: f64 = 1.0;
+        let pairs: Vec<Pair> = self.pairs().collect();
+        for pair in pairs {
+            let v = self.pair_vertices(pair);
+            let shape = match pair {
+                Pair::PointTriangle { .. } => PairShape::PointTriangle,
+                Pair::EdgeEdge { .. } => PairShape::EdgeEdge,
+            };
+            let xs = v.map(|i| x[i]);
+            let ds = v.map(|i| dx[i]);
+            t = t.min(time_of_impact(shape, &xs, &ds, self.barrier.thickness, t));
+            if t == 0.0 {
+                break;
+            }
+        }
+        self.times.ccd += t0.elapsed().as_secs_f64();
+        t
+    }
+
+    /// The first candidate pair at `x` whose distance is not above the thickness, if any.
+    pub fn intersection(&self, x: &[Vec3]) -> Option<Intersection> {
+        for pair in self.pairs() {
+            let xs = self.pair_vertices(pair).map(|i| x[i]);
+            let d = pair_distance(pair, &xs);
+            if d <= self.barrier.thickness {
+                return Some(Intersection {
+                    pair: self.describe(pair),
+                    distance: d,
+                    thickness: self.barrier.thickness,
+                });
+            }
+        }
+        None
+    }
+
+    /// A pair in words, for errors.
+    pub fn describe(&self, pair: Pair) -> String {
+        match pair {
+            Pair::PointTriangle { vertex, face } => {
+                format!("vertex {vertex} and face {face} {:?}", self.faces[face])
+            }
+            Pair::EdgeEdge { a, b } => {
+                format!("edges {:?} and {:?}", self.edges[a], self.edges[b])
+            }
+        }
+    }
+}
+
+fn edge_cross_squared(x: &[Vec3; 4]) -> f64 {
+    (x[1] - x[0]).cross(&(x[3] - x[2])).norm_squared()
+}
+
+fn pair_vertices(faces: &[[usize; 3]], edges: &[[usize; 2]], pair: Pair) -> [usize; 4] {
+    match pair {
+        Pair::PointTriangle { vertex, face } => {
+            let f = faces[face];
+            [vertex, f[0], f[1], f[2]]
+        }
+        Pair::EdgeEdge { a, b } => {
+            let (ea, eb) = (edges[a], edges[b]);
+            [ea[0], ea[1], eb[0], eb[1]]
+        }
+    }
+}
+
+fn pair_points(faces: &[[usize; 3]], edges: &[[usize; 2]], pair: Pair, x: &[Vec3]) -> [Vec3; 4] {
+    pair_vertices(faces, edges, pair).map(|i| x[i])
+}
+
+fn pair_distance(pair: Pair, x: &[Vec3; 4]) -> f64 {
+    match pair {
+        Pair::PointTriangle { .. } => PairShape::PointTriangle.distance(x),
+        Pair::EdgeEdge { .. } => PairShape::EdgeEdge.distance(x),
+    }
+}
+
+/// The default barrier stiffness of a material: `κ = D / ĝ²` (D the bending stiffness), so a
+/// pair at half the range stores about a sixth of `D`, the energy scale of the folds that press
+/// layers together.
+pub fn default_stiffness(material: &Material, range: f64) -> f64 {
+    material.bending_stiffness() / (range * range)
+}
