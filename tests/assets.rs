@@ -1,8 +1,10 @@
 //! Every model in `assets/` folds: exit 0, no NaN, each crease ends near its target, and the
 //! recording reads back with every protobuf message decoding.
 //!
-//! "Near" is 2°, for every crease edge of every model: none of them is stopped by contact
-//! (there is no collision handling), so none needs a looser bound. Models whose targets paper
+//! "Near" is 2°, for every crease edge of every model. Paper–paper contact is on for the
+//! models that fold with it within that bound (the valley fold, both bases, the elephant) and
+//! off, with the reason and the measured miss in the asset, for those that do not yet.
+//! Models whose targets paper
 //! could reach only by bending (a tail that needs the back flat-folded) were written with
 //! targets it can reach, and creases that would be cut into folded paper next to vertices
 //! are cut while the sheet is flat (see the comments in the assets).

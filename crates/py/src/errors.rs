@@ -32,7 +32,9 @@ pub(crate) fn sim_error_with(e: &SimError, message: String) -> PyErr {
         | SimError::Vertex { .. }
         | SimError::Invalid(_)
         | SimError::Model(_)
-        | SimError::Step(StepError::Invalid(_)) => PyValueError::new_err(message),
+        | SimError::Step(StepError::Invalid(_) | StepError::Intersects { .. }) => {
+            PyValueError::new_err(message)
+        }
     }
 }
 

@@ -13,7 +13,8 @@ use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
 use shell_core::script::{
-    pattern_document, pattern_sheet, pin_points, pin_region, pin_segment, resolve, run_for, Point,
+    pattern_document, pattern_sheet, pin_points, pin_region, pin_segment, resolve, run_for,
+    ContactSpec, Point,
 };
 use shell_core::{
     AngleParam, CreaseLine, Integrator, ModelOptions, Ramp, SimError, Simulation, SolverParams,
@@ -237,6 +238,8 @@ struct SolverArgs<'a> {
     stiffness_damping: f64,
     /// Path following: the largest rest-angle change per sub-step (degrees).
     max_angle_step: Option<f64>,
+    /// Paper–paper contact, as a script's `[contact]`.
+    contact: ContactSpec,
 }
 
 /// A fold's creases from `(from, to, angle)` triples.
@@ -251,8 +254,12 @@ impl Sheet {
             gravity: s.gravity.then(|| Vec3::new(0.0, 0.0, -9.81)),
             ..ModelOptions::default()
         };
-        let mut params =
-            SolverParams::new(Integrator::from_name(s.integrator).map_err(value_error)?);
+        let integrator = Integrator::from_name(s.integrator).map_err(value_error)?;
+        let mut params = SolverParams::new(integrator);
+        params.contact = s
+            .contact
+            .params(&integrator)
+            .map_err(|m| value_error(format!("contact: {m}")))?;
         params.damping.mass = s.mass_damping;
         params.damping.stiffness = s.stiffness_damping;
         params.max_angle_step = s.max_angle_step.map(f64::to_radians);
@@ -412,7 +419,7 @@ impl Sheet {
     /// triangles when `edge_length` is None, else near-equilateral triangles of about that
     /// edge length (m). Flat at rest at z = 0.
     #[staticmethod]
-    #[pyo3(signature = (width, height, material=None, edge_length=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0))]
+    #[pyo3(signature = (width, height, material=None, edge_length=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, contact=None, barrier_distance=None, contact_stiffness=None))]
     #[allow(clippy::too_many_arguments)]
     fn rectangle(
         width: f64,
@@ -424,6 +431,9 @@ impl Sheet {
         gravity: bool,
         mass_damping: f64,
         stiffness_damping: f64,
+        contact: Option<bool>,
+        barrier_distance: Option<f64>,
+        contact_stiffness: Option<f64>,
     ) -> PyResult<Sheet> {
         let res = edge_length.map_or(Resolution::Minimal, Resolution::EdgeLength);
         let mesh = Mesh::rectangle(width, height, res).map_err(|e| value_error(e.to_string()))?;
@@ -434,6 +444,11 @@ impl Sheet {
             mass_damping,
             stiffness_damping,
             max_angle_step: None,
+            contact: ContactSpec {
+                enabled: contact,
+                barrier_distance,
+                stiffness: contact_stiffness,
+            },
         };
         Sheet::build(mesh, material_of(material)?, &s)
     }
@@ -441,7 +456,7 @@ impl Sheet {
     /// Any flat sheet: material coordinates `uv` (N, 2) float64 in metres and
     /// counter-clockwise triangles `faces` (M, 3) of vertex indices (any integer dtype).
     #[staticmethod]
-    #[pyo3(signature = (uv, faces, material=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0))]
+    #[pyo3(signature = (uv, faces, material=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, contact=None, barrier_distance=None, contact_stiffness=None))]
     #[allow(clippy::too_many_arguments)]
     fn from_mesh(
         uv: &Bound<'_, PyAny>,
@@ -452,6 +467,9 @@ impl Sheet {
         gravity: bool,
         mass_damping: f64,
         stiffness_damping: f64,
+        contact: Option<bool>,
+        barrier_distance: Option<f64>,
+        contact_stiffness: Option<f64>,
     ) -> PyResult<Sheet> {
         let uv = float_rows::<2>(uv, "uv", None)?;
         let faces = index_rows::<3>(faces, "faces")?;
@@ -463,6 +481,11 @@ impl Sheet {
             mass_damping,
             stiffness_damping,
             max_angle_step: None,
+            contact: ContactSpec {
+                enabled: contact,
+                barrier_distance,
+                stiffness: contact_stiffness,
+            },
         };
         Sheet::build(mesh, material_of(material)?, &s)
     }
@@ -474,7 +497,7 @@ impl Sheet {
     /// path following, the largest rest-angle change per sub-step in degrees (None: no
     /// limit), as a script's `[solver] max_angle_step`.
     #[staticmethod]
-    #[pyo3(signature = (path, material=None, *, size=None, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, max_angle_step=None))]
+    #[pyo3(signature = (path, material=None, *, size=None, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, max_angle_step=None, contact=None, barrier_distance=None, contact_stiffness=None))]
     #[allow(clippy::too_many_arguments)]
     fn from_pattern(
         path: std::path::PathBuf,
@@ -486,6 +509,9 @@ impl Sheet {
         mass_damping: f64,
         stiffness_damping: f64,
         max_angle_step: Option<f64>,
+        contact: Option<bool>,
+        barrier_distance: Option<f64>,
+        contact_stiffness: Option<f64>,
     ) -> PyResult<Sheet> {
         if !shell_core::script::is_pattern(&path) {
             return Err(value_error(format!(
@@ -505,6 +531,11 @@ impl Sheet {
             mass_damping,
             stiffness_damping,
             max_angle_step,
+            contact: ContactSpec {
+                enabled: contact,
+                barrier_distance,
+                stiffness: contact_stiffness,
+            },
         };
         Sheet::build(mesh, material_of(material)?, &s)
     }
@@ -828,6 +859,13 @@ impl Sheet {
         d.set_item("line_search_seconds", s.line_search_seconds)?;
         d.set_item("factor_seconds", s.factor_seconds)?;
         d.set_item("solve_seconds", s.solve_seconds)?;
+        d.set_item("contact_pairs", s.contact_pairs)?;
+        d.set_item("contact_min_gap", s.contact_min_gap)?;
+        d.set_item("contact_energy", s.contact_energy)?;
+        d.set_item("contact_caps", s.contact_caps)?;
+        d.set_item("broad_seconds", s.broad_seconds)?;
+        d.set_item("barrier_seconds", s.barrier_seconds)?;
+        d.set_item("ccd_seconds", s.ccd_seconds)?;
         Ok(Some(d))
     }
 

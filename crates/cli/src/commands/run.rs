@@ -6,7 +6,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use shell_core::script::{PatternRun, SolverSpec};
+use shell_core::script::{ContactSpec, PatternRun, SolverSpec};
 
 use super::batch::{expand, run_all, summary};
 use super::images::ImageOptions;
@@ -56,6 +56,10 @@ pub struct Args {
     /// sub-step in degrees (default: no limit).
     #[arg(long, value_name = "DEGREES")]
     pub max_angle_step: Option<f64>,
+    /// Pattern inputs: let layers pass through each other (paper–paper contact is on by
+    /// default, as in scripts).
+    #[arg(long)]
+    pub no_contact: bool,
     /// Do not render `DIR/<name>.png` of the final state.
     #[arg(long)]
     pub no_png: bool,
@@ -100,6 +104,10 @@ pub fn run(args: &Args, out: &mut dyn Write, err: &mut dyn Write) -> Result<u8, 
                 dt: args.dt,
                 max_angle_step: args.max_angle_step,
                 ..SolverSpec::default()
+            },
+            contact: ContactSpec {
+                enabled: args.no_contact.then_some(false),
+                ..ContactSpec::default()
             },
             ..PatternRun::default()
         },

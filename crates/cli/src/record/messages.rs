@@ -259,4 +259,25 @@ pub struct Diagnostics {
     /// Total energy, kinetic included (J).
     #[prost(double, tag = "16")]
     pub total: f64,
+    /// Contact pairs within the barrier's reach at the end of the step.
+    #[prost(uint32, tag = "17")]
+    pub contact_pairs: u32,
+    /// Smallest gap between candidate contact pairs (m; +inf when none).
+    #[prost(double, tag = "18")]
+    pub contact_min_gap: f64,
+    /// Contact barrier energy (J).
+    #[prost(double, tag = "19")]
+    pub contact_energy: f64,
+    /// Newton steps shortened by continuous collision detection.
+    #[prost(uint32, tag = "20")]
+    pub contact_caps: u32,
+    /// Seconds in the contact broad phase.
+    #[prost(double, tag = "21")]
+    pub broad_seconds: f64,
+    /// Seconds in contact barriers.
+    #[prost(double, tag = "22")]
+    pub barrier_seconds: f64,
+    /// Seconds in continuous collision detection.
+    #[prost(double, tag = "23")]
+    pub ccd_seconds: f64,
 }

@@ -280,6 +280,13 @@ impl Recorder {
                 gravity: d.energy.gravity,
                 kinetic: d.kinetic,
                 total: d.total_energy(),
+                contact_pairs: d.contact_pairs as u32,
+                contact_min_gap: d.contact_min_gap,
+                contact_energy: d.contact_energy,
+                contact_caps: d.contact_caps as u32,
+                broad_seconds: d.broad_seconds,
+                barrier_seconds: d.barrier_seconds,
+                ccd_seconds: d.ccd_seconds,
             };
             self.put(self.diagnostics, t, &msg.encode_to_vec())?;
         }

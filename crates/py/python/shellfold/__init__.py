@@ -97,6 +97,13 @@ class Diagnostics(TypedDict):
     line_search_seconds: float
     factor_seconds: float
     solve_seconds: float
+    contact_pairs: int
+    contact_min_gap: float
+    contact_energy: float
+    contact_caps: int
+    broad_seconds: float
+    barrier_seconds: float
+    ccd_seconds: float
 
 
 # Exit statuses of the command line (shellfold_cli::EXIT_*).

@@ -70,6 +70,9 @@ class Sheet:
         gravity: bool = False,
         mass_damping: float = 0.0,
         stiffness_damping: float = 0.0,
+        contact: Optional[bool] = None,
+        barrier_distance: Optional[float] = None,
+        contact_stiffness: Optional[float] = None,
     ) -> Sheet: ...
     @staticmethod
     def from_mesh(
@@ -82,6 +85,9 @@ class Sheet:
         gravity: bool = False,
         mass_damping: float = 0.0,
         stiffness_damping: float = 0.0,
+        contact: Optional[bool] = None,
+        barrier_distance: Optional[float] = None,
+        contact_stiffness: Optional[float] = None,
     ) -> Sheet: ...
     @staticmethod
     def from_pattern(
@@ -95,6 +101,9 @@ class Sheet:
         mass_damping: float = 0.0,
         stiffness_damping: float = 0.0,
         max_angle_step: Optional[float] = None,
+        contact: Optional[bool] = None,
+        barrier_distance: Optional[float] = None,
+        contact_stiffness: Optional[float] = None,
     ) -> Sheet: ...
     def fold_pattern(
         self,

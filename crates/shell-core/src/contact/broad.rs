@@ -2,13 +2,16 @@
 //! motion, from bounding-volume hierarchies (parry's [`Bvh`]) over the faces and edges.
 //!
 //! Each primitive's box bounds its vertices at both ends of a straight motion (so every
-//! point in between), inflated by the barrier's reach. Boxes are refitted in place between
-//! queries (the trees' topology is built once per mesh), and each vertex and edge queries one
-//! tree: `O(n log n)` for `n` primitives when the boxes overlap only locally.
+//! point in between), inflated by half the barrier's reach. Boxes are refitted in place
+//! between queries (a tree's topology is built once, and again after
+//! [`BroadPhase::rebuild`]), and overlapping leaves are found by traversing two trees at
+//! once (vertices against faces, edges against edges): `O(n log n)` for `n` primitives when
+//! boxes overlap only locally.
 
 use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::bounding_volume::BoundingVolume;
 use parry3d_f64::math::Vector;
-use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhWorkspace};
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhNode, BvhWorkspace};
 
 use crate::Vec3;
 
@@ -17,10 +20,12 @@ use crate::Vec3;
 pub struct BroadPhase {
     faces: Option<Bvh>,
     edges: Option<Bvh>,
+    vertices: Option<Bvh>,
     workspace: BvhWorkspace,
     face_boxes: Vec<Aabb>,
     edge_boxes: Vec<Aabb>,
     vertex_boxes: Vec<Aabb>,
+    vertex_ids: Vec<usize>,
 }
 
 /// Candidate pairs, each sorted (vertex, face) and (edge, edge) with the first edge the lower.
@@ -62,6 +67,13 @@ impl BroadPhase {
         BroadPhase::default()
     }
 
+    /// Forgets the trees' layout: the next query builds them anew for the current boxes.
+    pub fn rebuild(&mut self) {
+        self.faces = None;
+        self.edges = None;
+        self.vertices = None;
+    }
+
     /// Pairs whose primitives' swept boxes overlap over the motion from `x0` to `x1`, each
     /// box inflated by `reach / 2` (so two primitives closer than `reach` at some point of
     /// the motion always overlap). Pairs that share a vertex are left out; `keep` filters
@@ -86,42 +98,49 @@ impl BroadPhase {
         self.edge_boxes.clear();
         self.edge_boxes
             .extend(edges.iter().map(|e| boxes(&mut e.iter().copied())));
-        self.vertex_boxes.clear();
-        self.vertex_boxes
-            .extend((0..x0.len()).map(|v| boxes(&mut std::iter::once(v))));
-        refit(&mut self.faces, &self.face_boxes, &mut self.workspace);
-        refit(&mut self.edges, &self.edge_boxes, &mut self.workspace);
-        let mut out = Candidates::default();
-        let face_tree = self.faces.as_ref().expect("fitted");
+        // Vertices of faces only (a vertex outside every face touches nothing), indexed by
+        // their position in `self.vertex_ids`.
         let mut used = vec![false; x0.len()];
         for f in faces {
             for &v in f {
                 used[v] = true;
             }
         }
-        for (v, b) in self.vertex_boxes.iter().enumerate() {
-            if !used[v] {
-                continue;
-            }
-            for f in face_tree.intersect_aabb(b) {
-                let f = f as usize;
-                if !faces[f].contains(&v) && keep(Pair::PointTriangle { vertex: v, face: f }) {
-                    out.point_triangle.push((v, f));
-                }
+        self.vertex_ids.clear();
+        self.vertex_ids.extend((0..x0.len()).filter(|&v| used[v]));
+        self.vertex_boxes.clear();
+        let ids = &self.vertex_ids;
+        self.vertex_boxes
+            .extend(ids.iter().map(|&v| boxes(&mut std::iter::once(v))));
+        refit(&mut self.faces, &self.face_boxes, &mut self.workspace);
+        refit(&mut self.edges, &self.edge_boxes, &mut self.workspace);
+        refit(&mut self.vertices, &self.vertex_boxes, &mut self.workspace);
+        let mut out = Candidates::default();
+        let (vt, ft, et) = (
+            self.vertices.as_ref().expect("fitted"),
+            self.faces.as_ref().expect("fitted"),
+            self.edges.as_ref().expect("fitted"),
+        );
+        let overlap = |a: &BvhNode, b: &BvhNode| a.intersects(b);
+        for (i, f) in vt.leaf_pairs(ft, overlap) {
+            let (v, f) = (self.vertex_ids[i as usize], f as usize);
+            let (vb, fb) = (&self.vertex_boxes[i as usize], &self.face_boxes[f]);
+            if vb.intersects(fb)
+                && !faces[f].contains(&v)
+                && keep(Pair::PointTriangle { vertex: v, face: f })
+            {
+                out.point_triangle.push((v, f));
             }
         }
-        let edge_tree = self.edges.as_ref().expect("fitted");
-        for (a, b) in self.edge_boxes.iter().enumerate() {
-            for e in edge_tree.intersect_aabb(b) {
-                let e = e as usize;
-                if e <= a {
-                    continue;
-                }
-                let (ea, eb) = (edges[a], edges[e]);
-                let shared = ea.iter().any(|v| eb.contains(v));
-                if !shared && keep(Pair::EdgeEdge { a, b: e }) {
-                    out.edge_edge.push((a, e));
-                }
+        for (a, b) in et.leaf_pairs(et, overlap) {
+            let (a, b) = (a as usize, b as usize);
+            if b <= a || !self.edge_boxes[a].intersects(&self.edge_boxes[b]) {
+                continue;
+            }
+            let (ea, eb) = (edges[a], edges[b]);
+            let shared = ea.iter().any(|v| eb.contains(v));
+            if !shared && keep(Pair::EdgeEdge { a, b }) {
+                out.edge_edge.push((a, b));
             }
         }
         // Traversal order depends on the trees: sorting makes the sums that follow, and so

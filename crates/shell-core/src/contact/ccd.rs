@@ -32,6 +32,17 @@ impl PairShape {
         squared_distance(ty, x).sqrt()
     }
 
+    /// The most a straight motion `dx` of the pair's vertices can shorten its distance:
+    /// `l_p`, the largest speed of each primitive's vertices relative to the pair's mean
+    /// motion, summed.
+    pub fn max_approach(self, dx: &[Vec3; 4]) -> f64 {
+        let mean = (dx[0] + dx[1] + dx[2] + dx[3]) / 4.0;
+        let p = dx.map(|d| d - mean);
+        let k = self.split();
+        let fastest = |r: &[Vec3]| r.iter().map(|v| v.norm()).fold(0.0, f64::max);
+        fastest(&p[..k]) + fastest(&p[k..])
+    }
+
     /// How many of the four vertices belong to the first primitive.
     fn split(self) -> usize {
         match self {
@@ -56,11 +67,7 @@ pub fn time_of_impact(
     thickness: f64,
     t_max: f64,
 ) -> f64 {
-    let mean = (dx[0] + dx[1] + dx[2] + dx[3]) / 4.0;
-    let p = dx.map(|d| d - mean);
-    let k = shape.split();
-    let fastest = |r: &[Vec3]| r.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    let l_p = fastest(&p[..k]) + fastest(&p[k..]);
+    let l_p = shape.max_approach(dx);
     if l_p == 0.0 {
         return t_max;
     }

@@ -109,10 +109,13 @@ impl ContactSet {
     /// Forgets the trees' layout: the next [`ContactSet::update`] builds them anew (once per
     /// step, as a folding sheet changes shape too much for refitting alone to stay tight).
     pub fn rebuild_trees(&mut self) {
-        self.broad = BroadPhase::new();
+        self.broad.rebuild();
     }
 
-    /// Finds the pairs that can come within reach during the straight motion `x0 → x1`.
+    /// Finds the pairs that can come within reach during the straight motion `x0 → x1`:
+    /// those whose swept boxes overlap and whose distance at `x0`, less the most the motion
+    /// can shorten it (the additive-CCD bound), is below the reach.
+    ///
     /// Pairs within reach in the flat sheet (neighbours that share no vertex, or the two
     /// sides of a cut) are left out: the membrane, not contact, keeps those apart.
     pub fn update(&mut self, x0: &[Vec3], x1: &[Vec3]) {
@@ -120,8 +123,12 @@ impl ContactSet {
         let reach = self.barrier.reach();
         let (faces, edges, rest) = (&self.faces, &self.edges, &self.rest);
         self.candidates = self.broad.candidates(faces, edges, x0, x1, reach, |pair| {
-            let x = pair_points(faces, edges, pair, rest);
-            pair_distance(pair, &x) >= reach
+            let shape = shape_of(pair);
+            let v = pair_vertices(faces, edges, pair);
+            let a = v.map(|i| x0[i]);
+            let d = v.map(|i| x1[i] - x0[i]);
+            shape.distance(&a) - shape.max_approach(&d) < reach
+                && shape.distance(&v.map(|i| rest[i])) >= reach
         });
         self.times.broad += t0.elapsed().as_secs_f64();
     }
@@ -139,12 +146,17 @@ impl ContactSet {
         pair_vertices(&self.faces, &self.edges, pair)
     }
 
-    /// Vertex couplings of the current candidates (`a < b`), which a sparse Hessian needs
-    /// room for.
-    pub fn couplings(&self) -> Vec<(usize, usize)> {
+    /// Vertex couplings (`a < b`) of the candidates that come within `limit` of each other
+    /// at `x` or at `y`: the pairs likely to be active in a step between them, which a
+    /// sparse Hessian needs room for.
+    pub fn couplings(&self, x: &[Vec3], y: &[Vec3], limit: f64) -> Vec<(usize, usize)> {
         let mut out = Vec::new();
         for pair in self.pairs() {
             let v = self.pair_vertices(pair);
+            let near = |p: &[Vec3]| pair_distance(pair, &v.map(|i| p[i])) < limit;
+            if !(near(x) || near(y)) {
+                continue;
+            }
             for i in 0..4 {
                 for j in i + 1..4 {
                     out.push((v[i].min(v[j]), v[i].max(v[j])));
@@ -280,15 +292,15 @@ fn pair_vertices(faces: &[[usize; 3]], edges: &[[usize; 2]], pair: Pair) -> [usi
     }
 }
 
-fn pair_points(faces: &[[usize; 3]], edges: &[[usize; 2]], pair: Pair, x: &[Vec3]) -> [Vec3; 4] {
-    pair_vertices(faces, edges, pair).map(|i| x[i])
+fn shape_of(pair: Pair) -> PairShape {
+    match pair {
+        Pair::PointTriangle { .. } => PairShape::PointTriangle,
+        Pair::EdgeEdge { .. } => PairShape::EdgeEdge,
+    }
 }
 
 fn pair_distance(pair: Pair, x: &[Vec3; 4]) -> f64 {
-    match pair {
-        Pair::PointTriangle { .. } => PairShape::PointTriangle.distance(x),
-        Pair::EdgeEdge { .. } => PairShape::EdgeEdge.distance(x),
-    }
+    shape_of(pair).distance(x)
 }
 
 /// The default barrier stiffness of a material: `κ = D / ĝ²` (D the bending stiffness), so a

@@ -174,7 +174,14 @@ impl Workspace {
         {
             let (dof, nd) = pins.dof_map(n);
             let pat = Pattern::with_couplings(model, x, dof, nd, &self.couplings)?;
-            let solver = LinearSolver::new(&pat)?;
+            let mut solver = LinearSolver::new(&pat)?;
+            // Counters run on across patterns, so a step's diagnostics (differences of them)
+            // stay right when contact grows the pattern within the step.
+            if let Some(old) = &self.solver {
+                let symbolic = solver.stats.symbolic_factorizations;
+                solver.stats = old.stats;
+                solver.stats.symbolic_factorizations += symbolic;
+            }
             self.buffers = Some(Buffers::new(&pat, n));
             self.pattern = Some(pat);
             self.solver = Some(solver);
@@ -591,7 +598,7 @@ fn contact_start(
     let far: Vec<Vec3> = x0.iter().zip(&dx).map(|(a, d)| a + 2.0 * d).collect();
     c.update(x0, &far);
     let alpha = c.max_step(x0, &dx);
-    let couplings = c.couplings();
+    let couplings = c.couplings(x0, &x_pred, 2.0 * c.barrier().reach());
     ws.ensure_couplings(model, pins, x0, &couplings)
         .map_err(|e| match e {
             StepError::Model(m) => SubstepFailure::Model(m),

@@ -50,9 +50,12 @@ pub(crate) fn simulation_of(mesh: Mesh, script: &Script) -> Result<Simulation, S
         gravity: p.gravity.then(|| Vec3::new(0.0, 0.0, -9.81)),
         ..ModelOptions::default()
     };
-    let mut params = SolverParams::new(
-        Integrator::from_name(&script.solver.integrator).map_err(SimError::Invalid)?,
-    );
+    let integrator = Integrator::from_name(&script.solver.integrator).map_err(SimError::Invalid)?;
+    let mut params = SolverParams::new(integrator);
+    params.contact = script
+        .contact
+        .params(&integrator)
+        .map_err(|m| SimError::Invalid(format!("contact: {m}")))?;
     params.damping.mass = script.solver.mass_damping;
     params.damping.stiffness = script.solver.stiffness_damping;
     params.max_angle_step = script.solver.max_angle_step.map(f64::to_radians);

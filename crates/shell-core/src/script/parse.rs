@@ -112,12 +112,20 @@ pub fn parse_script(text: &str, file: &str) -> Result<Script, ScriptError> {
         _ => {}
     }
     let s = &script.solver;
-    Integrator::from_name(&s.integrator).map_err(|m| {
+    let integrator = Integrator::from_name(&s.integrator).map_err(|m| {
         err(
             header_line("[solver]", 0),
             None,
             None,
             format!("solver: {m}"),
+        )
+    })?;
+    script.contact.params(&integrator).map_err(|m| {
+        err(
+            header_line("[contact]", 0).or_else(|| header_line("[solver]", 0)),
+            None,
+            None,
+            format!("contact: {m}"),
         )
     })?;
     if !(s.dt.is_finite() && s.dt > 0.0) {

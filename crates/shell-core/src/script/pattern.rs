@@ -7,10 +7,11 @@ use serde_json::Value;
 
 use super::apply::simulation_of;
 use super::types::{
-    FoldAllStep, MaterialSpec, MeshSpec, PaperSpec, Script, SettleStep, SolverSpec, Step,
+    ContactSpec, FoldAllStep, MaterialSpec, MeshSpec, PaperSpec, Script, SettleStep, SolverSpec,
+    Step,
 };
 use super::ScriptError;
-use crate::{Ramp, Simulation};
+use crate::{Integrator, Ramp, Simulation};
 
 /// How to fold a FOLD crease pattern.
 #[derive(Clone, Debug, PartialEq)]
@@ -31,6 +32,8 @@ pub struct PatternRun {
     pub solver: SolverSpec,
     /// Gravity along −z.
     pub gravity: bool,
+    /// Paper–paper contact (default on).
+    pub contact: ContactSpec,
 }
 
 impl PatternRun {
@@ -48,6 +51,7 @@ impl Default for PatternRun {
             material: MaterialSpec::default(),
             solver: SolverSpec::default(),
             gravity: false,
+            contact: ContactSpec::default(),
         }
     }
 }
@@ -136,6 +140,10 @@ pub fn pattern_script(
             return Err(err(format!("max angle step {a}° must be positive")));
         }
     }
+    let integrator = Integrator::from_name(&sv.integrator).map_err(err)?;
+    run.contact
+        .params(&integrator)
+        .map_err(|m| err(format!("contact: {m}")))?;
     let mesh = pattern_sheet(doc, file, run.size)?;
     let (lo, hi) = mesh.uv_bounds();
     let script = Script {
@@ -147,6 +155,7 @@ pub fn pattern_script(
             gravity: run.gravity,
         },
         solver: run.solver.clone(),
+        contact: run.contact.clone(),
         steps: vec![
             Step::FoldAll(FoldAllStep {
                 percent: run.percent,

@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::contact::ContactParams;
 use crate::Ramp;
 
 /// A whole fold script.
@@ -14,6 +15,9 @@ pub struct Script {
     /// How to simulate it.
     #[serde(default)]
     pub solver: SolverSpec,
+    /// Paper–paper contact.
+    #[serde(default, skip_serializing_if = "ContactSpec::is_default")]
+    pub contact: ContactSpec,
     /// What to do, in order.
     #[serde(default, rename = "step")]
     pub steps: Vec<Step>,
@@ -109,6 +113,62 @@ pub struct SolverSpec {
     /// (degrees); sub-steps are halved to keep to it. Default: no limit.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_angle_step: Option<f64>,
+}
+
+/// `[contact]`: how layers of the paper keep apart ([`crate::contact`]).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSpec {
+    /// Contact on or off. Default: on, except under the explicit baselines, which have none
+    /// (asking for it there is an error).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub enabled: Option<bool>,
+    /// The barrier's range as a fraction of the paper's thickness, in (0, 1]. Default 0.5.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub barrier_distance: Option<f64>,
+    /// The barrier's stiffness κ in J/m². Default: the paper's bending stiffness over the
+    /// barrier range squared.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stiffness: Option<f64>,
+}
+
+impl ContactSpec {
+    fn is_default(&self) -> bool {
+        *self == ContactSpec::default()
+    }
+
+    /// The contact options for `integrator` (`None`: off).
+    ///
+    /// # Errors
+    /// A message naming the bad key.
+    pub fn params(&self, integrator: &crate::Integrator) -> Result<Option<ContactParams>, String> {
+        let enabled = self.enabled.unwrap_or(!integrator.is_explicit());
+        if !enabled {
+            return Ok(None);
+        }
+        if integrator.is_explicit() {
+            return Err(format!(
+                "enabled: contact needs an implicit integrator, not {} (set enabled = false)",
+                integrator.name()
+            ));
+        }
+        let mut c = ContactParams::default();
+        if let Some(f) = self.barrier_distance {
+            if !(f > 0.0 && f <= 1.0) {
+                return Err(format!(
+                    "barrier_distance {f} must be above 0 and at most 1 (a fraction of the thickness)"
+                ));
+            }
+            c.barrier_fraction = f;
+        }
+        if let Some(k) = self.stiffness {
+            if !(k > 0.0 && k.is_finite()) {
+                return Err(format!("stiffness {k} must be positive J/m²"));
+            }
+            c.stiffness = Some(k);
+        }
+        Ok(Some(c))
+    }
 }
 
 fn default_integrator() -> String {
