@@ -753,6 +753,10 @@ fn a_pattern_folds_quasi_statically_with_path_following_from_the_command_line() 
         "quasi-static",
         "--max-angle-step",
         "1",
+        // Path following of the contact-free model: with contact the stacked flaps stop
+        // short of 180° by what their thickness needs (a crease of the bird base ended at
+        // 176.1°), which says nothing about the folding path.
+        "--no-contact",
     ]);
     assert_eq!(code, 0, "{err}");
     let (_, edges) = common::read_result(&dir.join("bird-base.fold"));

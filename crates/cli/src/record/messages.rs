@@ -271,13 +271,4 @@ pub struct Diagnostics {
     /// Newton steps shortened by continuous collision detection.
     #[prost(uint32, tag = "20")]
     pub contact_caps: u32,
-    /// Seconds in the contact broad phase.
-    #[prost(double, tag = "21")]
-    pub broad_seconds: f64,
-    /// Seconds in contact barriers.
-    #[prost(double, tag = "22")]
-    pub barrier_seconds: f64,
-    /// Seconds in continuous collision detection.
-    #[prost(double, tag = "23")]
-    pub ccd_seconds: f64,
 }

@@ -284,9 +284,6 @@ impl Recorder {
                 contact_min_gap: d.contact_min_gap,
                 contact_energy: d.contact_energy,
                 contact_caps: d.contact_caps as u32,
-                broad_seconds: d.broad_seconds,
-                barrier_seconds: d.barrier_seconds,
-                ccd_seconds: d.ccd_seconds,
             };
             self.put(self.diagnostics, t, &msg.encode_to_vec())?;
         }

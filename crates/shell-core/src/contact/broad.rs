@@ -170,6 +170,24 @@ pub enum Pair {
     },
 }
 
+impl BroadPhase {
+    /// Edge–face pairs whose boxes overlapped at the last [`BroadPhase::candidates`] query
+    /// (`(edge, face)`, sorted; pairs sharing a vertex included): where to look for an edge
+    /// that passes through a face.
+    pub fn edge_face_overlaps(&self) -> Vec<(usize, usize)> {
+        let (Some(et), Some(ft)) = (&self.edges, &self.faces) else {
+            return Vec::new();
+        };
+        let mut out: Vec<(usize, usize)> = et
+            .leaf_pairs(ft, |a: &BvhNode, b: &BvhNode| a.intersects(b))
+            .map(|(e, f)| (e as usize, f as usize))
+            .filter(|&(e, f)| self.edge_boxes[e].intersects(&self.face_boxes[f]))
+            .collect();
+        out.sort_unstable();
+        out
+    }
+}
+
 fn refit(tree: &mut Option<Bvh>, boxes: &[Aabb], ws: &mut BvhWorkspace) {
     match tree {
         Some(t) if t.leaf_count() as usize == boxes.len() => {

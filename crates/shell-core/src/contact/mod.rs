@@ -18,7 +18,7 @@
 //! (triangle neighbours across a vertex fan, the two sides of a cut). At a crease folded
 //! towards 180°, the two faces on its sides share an edge and are never a pair, but the
 //! vertex opposite the crease in one face and the other face are: the fold closes only until
-//! that vertex is `t` from the other face, i.e. to `180° − 2 asin(t / 2h)` or less for a
+//! that vertex is `t` from the other face, i.e. to `180° − asin(t / h)` or less for a
 //! vertex at distance `h` from the crease line, the room a real crease of that paper needs.
 
 pub mod barrier;

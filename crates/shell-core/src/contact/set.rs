@@ -246,8 +246,34 @@ impl ContactSet {
         t
     }
 
-    /// The first candidate pair at `x` whose distance is not above the thickness, if any.
+    /// The first candidate pair at `x` whose distance is not above the thickness, or else
+    /// the first edge that passes through a face (between whose primitives every distance
+    /// can exceed the thickness), if any. `x` must be where the candidates were last found
+    /// ([`ContactSet::update`] with `x` and `x`).
     pub fn intersection(&self, x: &[Vec3]) -> Option<Intersection> {
+        self.close_pair(x).or_else(|| self.edge_through_face(x))
+    }
+
+    fn edge_through_face(&self, x: &[Vec3]) -> Option<Intersection> {
+        for (e, f) in self.broad.edge_face_overlaps() {
+            let (ev, fv) = (self.edges[e], self.faces[f]);
+            if ev.iter().any(|v| fv.contains(v)) {
+                continue;
+            }
+            let (p, q) = (x[ev[0]], x[ev[1]]);
+            let (a, b, c) = (x[fv[0]], x[fv[1]], x[fv[2]]);
+            if segment_crosses_triangle(&p, &q, &a, &b, &c) {
+                return Some(Intersection {
+                    pair: format!("edge {ev:?} and face {f} {fv:?}"),
+                    distance: 0.0,
+                    thickness: self.barrier.thickness,
+                });
+            }
+        }
+        None
+    }
+
+    fn close_pair(&self, x: &[Vec3]) -> Option<Intersection> {
         for pair in self.pairs() {
             let xs = self.pair_vertices(pair).map(|i| x[i]);
             let d = pair_distance(pair, &xs);
@@ -290,6 +316,22 @@ fn pair_vertices(faces: &[[usize; 3]], edges: &[[usize; 2]], pair: Pair) -> [usi
             [ea[0], ea[1], eb[0], eb[1]]
         }
     }
+}
+
+/// Six times the signed volume of the tetrahedron `(a, b, c, d)`.
+fn orient(a: &Vec3, b: &Vec3, c: &Vec3, d: &Vec3) -> f64 {
+    (b - a).cross(&(c - a)).dot(&(d - a))
+}
+
+/// True when segment `pq` passes through the interior of triangle `abc` (strictly: touching
+/// configurations are the distance test's business).
+fn segment_crosses_triangle(p: &Vec3, q: &Vec3, a: &Vec3, b: &Vec3, c: &Vec3) -> bool {
+    let (sp, sq) = (orient(a, b, c, p), orient(a, b, c, q));
+    if sp * sq >= 0.0 {
+        return false;
+    }
+    let (u, v, w) = (orient(p, q, a, b), orient(p, q, b, c), orient(p, q, c, a));
+    (u > 0.0 && v > 0.0 && w > 0.0) || (u < 0.0 && v < 0.0 && w < 0.0)
 }
 
 fn shape_of(pair: Pair) -> PairShape {

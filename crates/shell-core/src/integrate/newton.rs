@@ -183,6 +183,15 @@ pub enum NewtonFailure {
         /// The iteration (1-based).
         iteration: usize,
     },
+    /// Contact pairs became active whose couplings the sparsity pattern has no room for
+    /// (the step driver grows the pattern and goes on from the last accepted point).
+    #[error("the Hessian's pattern has no room for {dropped} contact entries at Newton iteration {iteration}")]
+    ContactRoom {
+        /// The iteration (1-based).
+        iteration: usize,
+        /// Entries without room.
+        dropped: usize,
+    },
     /// The model could not be evaluated (NaN, degenerate element) at an accepted point.
     #[error(transparent)]
     Model(#[from] CoreError),
@@ -254,6 +263,9 @@ pub(crate) struct NewtonSettings {
     /// Convergence: no free vertex moves by more than this in a full step (m).
     pub tolerance: f64,
     pub hessian: HessianChoice,
+    /// Stop with [`NewtonFailure::ContactRoom`] when a contact Hessian does not fit the
+    /// pattern (else its entries without room are dropped and counted).
+    pub contact_room: bool,
 }
 
 /// The linear solver and buffers the loop works in.
@@ -290,7 +302,14 @@ pub(crate) fn minimize(
         };
         let mut phi = assemble(p, x, hessian, sys.buffers, &mut tmp2, &mut rep)?;
         if let Some(c) = guards.contact.as_deref_mut() {
+            let before = rep.contact_dropped;
             phi += assemble_contact(p.pattern, c, x, hessian, sys.buffers, &mut rep);
+            if set.contact_room && rep.contact_dropped > before {
+                return Err(NewtonFailure::ContactRoom {
+                    iteration: it + 1,
+                    dropped: rep.contact_dropped - before,
+                });
+            }
         }
         if !phi.is_finite() {
             return Err(NewtonFailure::NonFinitePotential {

@@ -517,32 +517,59 @@ fn implicit_substep(
     if ws.contact.is_some() {
         x = contact_start(ws, model, pins, &x_old, x)?;
     }
-    let pat = ws.pattern.as_ref().expect("prepared");
-    let obj = objective(params, model, state, pat, h)?;
-    let problem = Problem {
-        model,
-        objective: &obj,
-        masses: &ws.masses,
-        pattern: pat,
+    let tolerance = params.step_tolerance * mean_rest_edge(model);
+    let mut rep = NewtonReport::default();
+    // Contact pairs that appear far from where the sub-step started may need room the
+    // pattern lacks: grow it (a few times per sub-step) and go on from the last accepted
+    // point; past that, such entries are dropped from the Hessian.
+    let mut growths = 0;
+    let obj = loop {
+        let pat = ws.pattern.as_ref().expect("prepared");
+        let obj = objective(params, model, state, pat, h)?;
+        let problem = Problem {
+            model,
+            objective: &obj,
+            masses: &ws.masses,
+            pattern: pat,
+        };
+        let settings = NewtonSettings {
+            linear: params.linear,
+            max_iterations: params
+                .max_newton_iterations
+                .saturating_sub(rep.iterations)
+                .max(1),
+            tolerance,
+            hessian: params.hessian,
+            contact_room: growths < MAX_PATTERN_GROWTHS,
+        };
+        let mut system = LinearSystem {
+            solver: ws.solver.as_mut().expect("prepared"),
+            buffers: ws.buffers.as_mut().expect("prepared"),
+        };
+        let result = minimize(
+            &problem,
+            &settings,
+            &mut x,
+            &mut system,
+            limiter,
+            ws.contact.as_mut(),
+        );
+        match result {
+            Ok(r) => {
+                rep = merge(rep, r);
+                break obj;
+            }
+            Err(NewtonFailure::ContactRoom { iteration, .. }) => {
+                rep.iterations += iteration;
+                growths += 1;
+                let c = ws.contact.as_ref().expect("contact on");
+                let couplings = c.couplings(&x, &x, 2.0 * c.barrier().reach());
+                ws.ensure_couplings(model, pins, &x, &couplings)
+                    .map_err(substep_failure)?;
+            }
+            Err(e) => return Err(e.into()),
+        }
     };
-    let settings = NewtonSettings {
-        linear: params.linear,
-        max_iterations: params.max_newton_iterations,
-        tolerance: params.step_tolerance * mean_rest_edge(model),
-        hessian: params.hessian,
-    };
-    let mut system = LinearSystem {
-        solver: ws.solver.as_mut().expect("prepared"),
-        buffers: ws.buffers.as_mut().expect("prepared"),
-    };
-    let rep = minimize(
-        &problem,
-        &settings,
-        &mut x,
-        &mut system,
-        limiter,
-        ws.contact.as_mut(),
-    )?;
     // Velocities and accelerations from the new positions.
     for v in 0..n {
         let (vn, an) = match params.integrator {
@@ -569,6 +596,30 @@ fn implicit_substep(
     }
     state.x = x;
     Ok(rep)
+}
+
+/// Times a sub-step may grow the pattern for new contact couplings before it drops them.
+const MAX_PATTERN_GROWTHS: usize = 4;
+
+/// A failure to rebuild the pattern, as a sub-step failure.
+fn substep_failure(e: StepError) -> SubstepFailure {
+    match e {
+        StepError::Model(m) => SubstepFailure::Model(m),
+        other => SubstepFailure::Model(CoreError::InvalidOption(other.to_string())),
+    }
+}
+
+/// Two Newton reports of one sub-step as one: work added up, the state of the last.
+fn merge(a: NewtonReport, b: NewtonReport) -> NewtonReport {
+    NewtonReport {
+        iterations: a.iterations + b.iterations,
+        backtracks: a.backtracks + b.backtracks,
+        assembly_seconds: a.assembly_seconds + b.assembly_seconds,
+        line_search_seconds: a.line_search_seconds + b.line_search_seconds,
+        contact_caps: a.contact_caps + b.contact_caps,
+        contact_dropped: a.contact_dropped + b.contact_dropped,
+        ..b
+    }
 }
 
 /// The inertial prediction x̂ of the integrator (the current shape for quasi-static).
@@ -600,10 +651,7 @@ fn contact_start(
     let alpha = c.max_step(x0, &dx);
     let couplings = c.couplings(x0, &x_pred, 2.0 * c.barrier().reach());
     ws.ensure_couplings(model, pins, x0, &couplings)
-        .map_err(|e| match e {
-            StepError::Model(m) => SubstepFailure::Model(m),
-            other => SubstepFailure::Model(CoreError::InvalidOption(other.to_string())),
-        })?;
+        .map_err(substep_failure)?;
     if alpha >= 1.0 {
         return Ok(x_pred);
     }

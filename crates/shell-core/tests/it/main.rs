@@ -4,6 +4,7 @@
 mod common;
 
 mod assembly;
+mod contact_fold;
 mod contact_kernels;
 mod cylinder;
 mod fd_elements;
