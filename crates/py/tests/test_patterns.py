@@ -61,7 +61,11 @@ def test_bad_patterns_raise_value_errors_naming_the_place(tmp_path: Path) -> Non
 
 def test_quasi_static_path_following_folds_the_bird_base(repo: Path) -> None:
     bird = repo / "assets" / "patterns" / "origami-simulator" / "bird-base.svg"
-    sheet = Sheet.from_pattern(bird, "kami", integrator="quasi-static", max_angle_step=1.0)
+    # Path following of the contact-free model: with contact the stacked flaps stop short of
+    # 180° by what their thickness needs, which says nothing about the folding path.
+    sheet = Sheet.from_pattern(
+        bird, "kami", integrator="quasi-static", max_angle_step=1.0, contact=False
+    )
     sheet.fold_pattern(100.0, duration=2.0)
     sheet.run(2.0)
     sheet.settle(3.0)
@@ -70,3 +74,29 @@ def test_quasi_static_path_following_folds_the_bird_base(repo: Path) -> None:
     error = np.abs(sheet.edge_angles()[creases] - sheet.rest_angles()[creases])
     assert creases.sum() == 20
     assert error.max() < 0.5, error
+
+
+def test_contact_is_on_by_default_and_reported(repo: Path) -> None:
+    sheet = Sheet.rectangle(0.1, 0.05, "kami", 0.005)
+    sheet.fold((0.05, 0.0), (0.05, 0.05), 180.0, duration=0.5)
+    sheet.run(0.8)
+    d = sheet.diagnostics()
+    assert d is not None
+    thickness = 0.07e-3
+    # The two halves touch: pairs within reach, the smallest gap inside the barrier's range.
+    assert d["contact_pairs"] > 0
+    assert 0.0 < d["contact_min_gap"] <= 0.5 * thickness
+    assert d["contact_energy"] > 0.0
+    off = Sheet.rectangle(0.1, 0.05, "kami", 0.005, contact=False)
+    off.fold((0.05, 0.0), (0.05, 0.05), 180.0, duration=0.5)
+    off.run(0.8)
+    d_off = off.diagnostics()
+    assert d_off is not None
+    assert d_off["contact_pairs"] == 0 and d_off["contact_min_gap"] == float("inf")
+
+
+def test_bad_contact_options_are_value_errors() -> None:
+    with pytest.raises(ValueError, match="barrier_distance 1.5"):
+        Sheet.rectangle(0.1, 0.05, "kami", 0.01, barrier_distance=1.5)
+    with pytest.raises(ValueError, match="contact needs an implicit integrator"):
+        Sheet.rectangle(0.1, 0.05, "kami", 0.01, integrator="explicit-euler", contact=True)
