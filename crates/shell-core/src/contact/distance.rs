@@ -215,23 +215,21 @@ pub fn squared_distance(ty: DistanceType, x: &[Vec3; 4]) -> f64 {
 
 /// Value, gradient and Hessian (12 × 12, vertex-major) of [`squared_distance`].
 pub fn squared_distance_derivatives(ty: DistanceType, x: &[Vec3; 4]) -> (f64, Vec12, Mat12) {
-    let flat = Vec12::from_fn(|i, _| x[i / 3][i % 3]);
-    hessian(
-        |v: nalgebra::SVector<Dual2SVec64<12>, 12>| {
-            let p = [0, 1, 2, 3].map(|k| V3 {
-                x: v[3 * k],
-                y: v[3 * k + 1],
-                z: v[3 * k + 2],
-            });
-            squared_distance_of(ty, &p)
-        },
-        &flat,
-    )
+    derivatives(x, |p| squared_distance_of(ty, p))
 }
 
 /// `|a × b|²` of the pair's two edges (vertices 0–1 and 2–3): what the edge–edge mollifier
 /// reads, with its gradient and Hessian.
 pub fn edge_cross_squared_derivatives(x: &[Vec3; 4]) -> (f64, Vec12, Mat12) {
+    derivatives(x, |p| p[1].sub(p[0]).cross(p[3].sub(p[2])).norm2())
+}
+
+/// A function of the pair's four points with its gradient and Hessian, by second-order dual
+/// numbers over the 12 coordinates.
+fn derivatives(
+    x: &[Vec3; 4],
+    f: impl Fn(&[V3<Dual2SVec64<12>>; 4]) -> Dual2SVec64<12>,
+) -> (f64, Vec12, Mat12) {
     let flat = Vec12::from_fn(|i, _| x[i / 3][i % 3]);
     hessian(
         |v: nalgebra::SVector<Dual2SVec64<12>, 12>| {
@@ -240,7 +238,7 @@ pub fn edge_cross_squared_derivatives(x: &[Vec3; 4]) -> (f64, Vec12, Mat12) {
                 y: v[3 * k + 1],
                 z: v[3 * k + 2],
             });
-            p[1].sub(p[0]).cross(p[3].sub(p[2])).norm2()
+            f(&p)
         },
         &flat,
     )
