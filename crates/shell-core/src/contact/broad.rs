@@ -26,6 +26,9 @@ pub struct BroadPhase {
     edge_boxes: Vec<Aabb>,
     vertex_boxes: Vec<Aabb>,
     vertex_ids: Vec<usize>,
+    /// Each vertex's bounds over the motion.
+    lo: Vec<Vec3>,
+    hi: Vec<Vec3>,
 }
 
 /// Candidate pairs, each sorted (vertex, face) and (edge, edge) with the first edge the lower.
@@ -48,16 +51,16 @@ impl Candidates {
     }
 }
 
-fn swept_box(points: impl Iterator<Item = Vec3>, inflate: f64) -> Aabb {
-    let mut lo = Vec3::repeat(f64::INFINITY);
-    let mut hi = Vec3::repeat(f64::NEG_INFINITY);
-    for p in points {
-        lo = lo.inf(&p);
-        hi = hi.sup(&p);
+/// The box of `verts`, from each vertex's swept bounds, inflated by `inflate`.
+fn swept_box(verts: &[usize], lo: &[Vec3], hi: &[Vec3], inflate: f64) -> Aabb {
+    let (mut l, mut h) = (lo[verts[0]], hi[verts[0]]);
+    for &v in &verts[1..] {
+        l = l.inf(&lo[v]);
+        h = h.sup(&hi[v]);
     }
     Aabb::new(
-        Vector::new(lo.x - inflate, lo.y - inflate, lo.z - inflate),
-        Vector::new(hi.x + inflate, hi.y + inflate, hi.z + inflate),
+        Vector::new(l.x - inflate, l.y - inflate, l.z - inflate),
+        Vector::new(h.x + inflate, h.y + inflate, h.z + inflate),
     )
 }
 
@@ -88,16 +91,17 @@ impl BroadPhase {
         mut keep: impl FnMut(Pair) -> bool,
     ) -> Candidates {
         let r = 0.5 * reach;
-        let boxes = |vs: &mut dyn Iterator<Item = usize>| {
-            let pts: Vec<Vec3> = vs.flat_map(|v| [x0[v], x1[v]]).collect();
-            swept_box(pts.into_iter(), r)
-        };
+        self.lo.clear();
+        self.lo.extend(x0.iter().zip(x1).map(|(a, b)| a.inf(b)));
+        self.hi.clear();
+        self.hi.extend(x0.iter().zip(x1).map(|(a, b)| a.sup(b)));
+        let (lo, hi) = (&self.lo, &self.hi);
         self.face_boxes.clear();
         self.face_boxes
-            .extend(faces.iter().map(|f| boxes(&mut f.iter().copied())));
+            .extend(faces.iter().map(|f| swept_box(f, lo, hi, r)));
         self.edge_boxes.clear();
         self.edge_boxes
-            .extend(edges.iter().map(|e| boxes(&mut e.iter().copied())));
+            .extend(edges.iter().map(|e| swept_box(e, lo, hi, r)));
         // Vertices of faces only (a vertex outside every face touches nothing), indexed by
         // their position in `self.vertex_ids`.
         let mut used = vec![false; x0.len()];
@@ -111,7 +115,7 @@ impl BroadPhase {
         self.vertex_boxes.clear();
         let ids = &self.vertex_ids;
         self.vertex_boxes
-            .extend(ids.iter().map(|&v| boxes(&mut std::iter::once(v))));
+            .extend(ids.iter().map(|&v| swept_box(&[v], lo, hi, r)));
         refit(&mut self.faces, &self.face_boxes, &mut self.workspace);
         refit(&mut self.edges, &self.edge_boxes, &mut self.workspace);
         refit(&mut self.vertices, &self.vertex_boxes, &mut self.workspace);
@@ -132,21 +136,24 @@ impl BroadPhase {
                 out.point_triangle.push((v, f));
             }
         }
-        for (a, b) in et.leaf_pairs(et, overlap) {
-            let (a, b) = (a as usize, b as usize);
-            if b <= a || !self.edge_boxes[a].intersects(&self.edge_boxes[b]) {
-                continue;
+        // The tree against itself visits each overlapping pair of leaves once.
+        let edge_boxes = &self.edge_boxes;
+        et.traverse_bvtt_single_tree::<false>(&mut self.workspace, &mut |a, b| {
+            let (a, b) = (a.min(b) as usize, a.max(b) as usize);
+            if a == b || !edge_boxes[a].intersects(&edge_boxes[b]) {
+                return;
             }
             let (ea, eb) = (edges[a], edges[b]);
             let shared = ea.iter().any(|v| eb.contains(v));
             if !shared && keep(Pair::EdgeEdge { a, b }) {
                 out.edge_edge.push((a, b));
             }
-        }
+        });
         // Traversal order depends on the trees: sorting makes the sums that follow, and so
         // every result, independent of it.
         out.point_triangle.sort_unstable();
         out.edge_edge.sort_unstable();
+        out.edge_edge.dedup();
         out
     }
 }

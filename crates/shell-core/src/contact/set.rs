@@ -57,6 +57,8 @@ pub struct ContactSet {
     candidates: Candidates,
     /// Time spent so far, by part.
     pub times: ContactTimes,
+    /// The last positions known to be free of crossings.
+    verified: Vec<Vec3>,
 }
 
 impl ContactSet {
@@ -83,12 +85,31 @@ impl ContactSet {
             broad: BroadPhase::new(),
             candidates: Candidates::default(),
             times: ContactTimes::default(),
+            verified: Vec::new(),
         })
     }
 
     /// The options it was built with.
     pub fn params(&self) -> &ContactParams {
         &self.params
+    }
+
+    /// Records `x` as free of crossings (a state the solver reached through collision-free
+    /// steps).
+    pub fn set_verified(&mut self, x: &[Vec3]) {
+        self.verified.clear();
+        self.verified.extend_from_slice(x);
+    }
+
+    /// True when `x` is, bit for bit, the last state recorded by
+    /// [`ContactSet::set_verified`].
+    pub fn is_verified(&self, x: &[Vec3]) -> bool {
+        self.verified.len() == x.len()
+            && self
+                .verified
+                .iter()
+                .zip(x)
+                .all(|(a, b)| (0..3).all(|k| a[k].to_bits() == b[k].to_bits()))
     }
 
     /// The barrier in use.

@@ -324,7 +324,9 @@ pub(crate) fn minimize(
         }
         let buf = &mut *sys.buffers;
         let step_max = max_abs(&buf.dx);
-        if step_max <= tol && guards.contact.is_none() {
+        // Converged: the last, tiny step is taken whole unless it would close a contact gap
+        // (then it goes through the line search, which caps it).
+        if step_max <= tol && full_step_is_free(p.pattern, x, buf, guards.contact.as_deref_mut()) {
             apply(p.pattern, x, &buf.dx, 1.0);
             return Ok(rep);
         }
@@ -475,13 +477,7 @@ impl LineSearch {
         guards: &mut Guards,
         rep: &mut NewtonReport,
     ) -> Option<f64> {
-        for (v, &d) in p.pattern.dof.iter().enumerate() {
-            buf.step3[v] = if d == usize::MAX {
-                Vec3::zeros()
-            } else {
-                Vec3::new(buf.dx[d], buf.dx[d + 1], buf.dx[d + 2])
-            };
-        }
+        per_vertex(p.pattern, &buf.dx, &mut buf.step3);
         let mut alpha = guards.limiter.max_step(x, &buf.step3).clamp(0.0, 1.0);
         if let Some(c) = guards.contact.as_deref_mut() {
             // The candidates of the whole step: they serve its collision check, its trial
@@ -542,6 +538,35 @@ impl LineSearch {
                 || alpha * self.step_max <= 10.0 * self.tol
                     && phi_trial <= self.phi + 1e-12 * self.phi.abs().max(f64::MIN_POSITIVE))
     }
+}
+
+/// The free-dof vector `dx` as one 3-vector per vertex (zero for pinned ones).
+fn per_vertex(pat: &Pattern, dx: &[f64], out: &mut [Vec3]) {
+    for (v, &d) in pat.dof.iter().enumerate() {
+        out[v] = if d == usize::MAX {
+            Vec3::zeros()
+        } else {
+            Vec3::new(dx[d], dx[d + 1], dx[d + 2])
+        };
+    }
+}
+
+/// True when the full step `buf.dx` from `x` keeps every contact pair apart (always without
+/// contact).
+fn full_step_is_free(
+    pat: &Pattern,
+    x: &[Vec3],
+    buf: &mut Buffers,
+    contact: Option<&mut ContactSet>,
+) -> bool {
+    let Some(c) = contact else {
+        return true;
+    };
+    per_vertex(pat, &buf.dx, &mut buf.step3);
+    buf.trial.copy_from_slice(x);
+    apply(pat, &mut buf.trial, &buf.dx, 1.0);
+    c.update(x, &buf.trial);
+    c.max_step(x, &buf.step3) >= 1.0
 }
 
 fn apply(pat: &Pattern, x: &mut [Vec3], dx: &[f64], alpha: f64) {

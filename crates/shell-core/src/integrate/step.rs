@@ -255,12 +255,16 @@ pub fn step_with(
     ws.prepare(params, model, pins, &state.x)?;
     if let Some(c) = ws.contact.as_mut() {
         c.rebuild_trees();
-        c.update(&state.x, &state.x);
-        if let Some(intersection) = c.intersection(&state.x) {
-            return Err(StepError::Intersects {
-                t: state.t,
-                intersection,
-            });
+        // A state the last step ended in was kept free of crossings by the collision
+        // checks; any other (the first, one set from outside, one after surgery) is checked.
+        if !c.is_verified(&state.x) {
+            c.update(&state.x, &state.x);
+            if let Some(intersection) = c.intersection(&state.x) {
+                return Err(StepError::Intersects {
+                    t: state.t,
+                    intersection,
+                });
+            }
         }
     }
     let t_end = state.t + dt;
@@ -335,6 +339,7 @@ pub fn step_with(
         .fold(0.0, f64::max);
     diag.kinetic = state.kinetic_energy(&ws.masses);
     if let Some(c) = ws.contact.as_mut() {
+        c.set_verified(&state.x);
         let ce = c.eval(&state.x, None, |_, _| {});
         diag.contact_pairs = ce.active;
         diag.contact_min_gap = ce.min_gap;
