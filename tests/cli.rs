@@ -330,6 +330,31 @@ fn every_script_error_names_its_place_exits_2_and_writes_nothing() {
             &["path.toml:6:", "max_angle_step -1"],
         ),
         (
+            "barrier.toml",
+            format!("{PAPER}\n[contact]\nbarrier_distance = 1.5\n"),
+            &["barrier.toml:6:", "contact: barrier_distance 1.5"],
+        ),
+        (
+            "barrier0.toml",
+            format!("{PAPER}\n[contact]\nbarrier_distance = 0\n"),
+            &["barrier0.toml:6:", "barrier_distance 0"],
+        ),
+        (
+            "stiff.toml",
+            format!("{PAPER}\n[contact]\nstiffness = -1\n"),
+            &["stiff.toml:6:", "stiffness -1"],
+        ),
+        (
+            "explicit.toml",
+            format!("{PAPER}\n[solver]\nintegrator = \"explicit-euler\"\n\n[contact]\nenabled = true\n"),
+            &["explicit.toml:9:", "contact needs an implicit integrator"],
+        ),
+        (
+            "contactkey.toml",
+            format!("{PAPER}\n[contact]\nfriction = 0.3\n"),
+            &["contactkey.toml:", "friction"],
+        ),
+        (
             "syntax.json",
             "{ \"paper\": { \"width\": 0.1, \"height\": 0.1 }, \"step\": [ { \"op\": \"fold\" ] }"
                 .to_string(),
