@@ -610,6 +610,11 @@ const MAX_PATTERN_GROWTHS: usize = 4;
 fn substep_failure(e: StepError) -> SubstepFailure {
     match e {
         StepError::Model(m) => SubstepFailure::Model(m),
+        StepError::Linear(source) => SubstepFailure::Newton(NewtonFailure::Linear {
+            source,
+            vertex: None,
+            material: None,
+        }),
         other => SubstepFailure::Model(CoreError::InvalidOption(other.to_string())),
     }
 }
