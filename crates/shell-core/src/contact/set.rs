@@ -204,8 +204,7 @@ impl ContactSet {
             min_gap: f64::INFINITY,
             ..ContactEval::default()
         };
-        let pairs: Vec<Pair> = self.pairs().collect();
-        for pair in pairs {
+        for pair in self.pairs() {
             let v = self.pair_vertices(pair);
             let xs = v.map(|i| x[i]);
             let (ty, mollifier) = match pair {
@@ -249,8 +248,7 @@ impl ContactSet {
     pub fn max_step(&mut self, x: &[Vec3], dx: &[Vec3]) -> f64 {
         let t0 = std::time::Instant::now();
         let mut t: f64 = 1.0;
-        let pairs: Vec<Pair> = self.pairs().collect();
-        for pair in pairs {
+        for pair in self.pairs() {
             let v = self.pair_vertices(pair);
             let shape = match pair {
                 Pair::PointTriangle { .. } => PairShape::PointTriangle,

@@ -480,12 +480,7 @@ impl LineSearch {
         per_vertex(p.pattern, &buf.dx, &mut buf.step3);
         let mut alpha = guards.limiter.max_step(x, &buf.step3).clamp(0.0, 1.0);
         if let Some(c) = guards.contact.as_deref_mut() {
-            // The candidates of the whole step: they serve its collision check, its trial
-            // points and the next iteration's assembly (which lies on this segment).
-            buf.trial.copy_from_slice(x);
-            apply(p.pattern, &mut buf.trial, &buf.dx, 1.0);
-            c.update(x, &buf.trial);
-            let cap = c.max_step(x, &buf.step3);
+            let cap = contact_cap(p.pattern, x, buf, c);
             if cap < alpha {
                 alpha = cap;
                 rep.contact_caps += 1;
@@ -563,10 +558,17 @@ fn full_step_is_free(
         return true;
     };
     per_vertex(pat, &buf.dx, &mut buf.step3);
+    contact_cap(pat, x, buf, c) >= 1.0
+}
+
+/// The largest fraction of the step `buf.step3` (per vertex) from `x` that keeps every pair
+/// apart. The candidates found for the whole step serve its collision check, its trial
+/// points and the next iteration's assembly (which lies on this segment).
+fn contact_cap(pat: &Pattern, x: &[Vec3], buf: &mut Buffers, c: &mut ContactSet) -> f64 {
     buf.trial.copy_from_slice(x);
     apply(pat, &mut buf.trial, &buf.dx, 1.0);
     c.update(x, &buf.trial);
-    c.max_step(x, &buf.step3) >= 1.0
+    c.max_step(x, &buf.step3)
 }
 
 fn apply(pat: &Pattern, x: &mut [Vec3], dx: &[f64], alpha: f64) {

@@ -454,16 +454,14 @@ fn objective(
     let mut obj = match params.integrator {
         Integrator::BackwardEuler => Objective {
             inertia: 1.0 / (h * h),
-            x_hat: (0..n).map(|v| state.x[v] + h * state.v[v]).collect(),
+            x_hat: x_hat(params, state, h),
             mass_damping: d.mass / h,
             stiffness_damping: d.stiffness / h,
             x_bar: state.x.clone(),
             k0: None,
         },
         Integrator::Newmark { beta, gamma } => {
-            let xh: Vec<Vec3> = (0..n)
-                .map(|v| state.x[v] + h * state.v[v] + h * h * (0.5 - beta) * state.a[v])
-                .collect();
+            let xh = x_hat(params, state, h);
             let xb: Vec<Vec3> = (0..n)
                 .map(|v| {
                     let vstar = state.v[v] + h * (1.0 - gamma) * state.a[v];
@@ -482,7 +480,7 @@ fn objective(
         }
         Integrator::QuasiStatic => Objective {
             inertia: 0.0,
-            x_hat: state.x.clone(),
+            x_hat: x_hat(params, state, h),
             mass_damping: 0.0,
             stiffness_damping: 0.0,
             x_bar: state.x.clone(),
