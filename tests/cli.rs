@@ -350,9 +350,19 @@ fn every_script_error_names_its_place_exits_2_and_writes_nothing() {
             &["explicit.toml:9:", "contact needs an implicit integrator"],
         ),
         (
+            "thick.toml",
+            "[paper]\nwidth = 0.1\nheight = 0.1\nmaterial = { youngs_modulus = 4e9, poisson = 0.3, thickness = 0.0, density = 800 }\n".to_string(),
+            &["thick.toml:1:", "thickness t = 0"],
+        ),
+        (
+            "friction.toml",
+            format!("{PAPER}\n[contact]\nfriction = -0.2\n"),
+            &["friction.toml:6:", "friction -0.2"],
+        ),
+        (
             "contactkey.toml",
-            format!("{PAPER}\n[contact]\nfriction = 0.3\n"),
-            &["contactkey.toml:", "friction"],
+            format!("{PAPER}\n[contact]\nrestitution = 0.3\n"),
+            &["contactkey.toml:", "restitution"],
         ),
         (
             "syntax.json",

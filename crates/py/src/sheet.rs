@@ -419,7 +419,7 @@ impl Sheet {
     /// triangles when `edge_length` is None, else near-equilateral triangles of about that
     /// edge length (m). Flat at rest at z = 0.
     #[staticmethod]
-    #[pyo3(signature = (width, height, material=None, edge_length=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, contact=None, barrier_distance=None, contact_stiffness=None))]
+    #[pyo3(signature = (width, height, material=None, edge_length=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, contact=None, barrier_distance=None, contact_stiffness=None, friction=None))]
     #[allow(clippy::too_many_arguments)]
     fn rectangle(
         width: f64,
@@ -434,6 +434,7 @@ impl Sheet {
         contact: Option<bool>,
         barrier_distance: Option<f64>,
         contact_stiffness: Option<f64>,
+        friction: Option<f64>,
     ) -> PyResult<Sheet> {
         let res = edge_length.map_or(Resolution::Minimal, Resolution::EdgeLength);
         let mesh = Mesh::rectangle(width, height, res).map_err(|e| value_error(e.to_string()))?;
@@ -448,6 +449,7 @@ impl Sheet {
                 enabled: contact,
                 barrier_distance,
                 stiffness: contact_stiffness,
+                friction,
             },
         };
         Sheet::build(mesh, material_of(material)?, &s)
@@ -456,7 +458,7 @@ impl Sheet {
     /// Any flat sheet: material coordinates `uv` (N, 2) float64 in metres and
     /// counter-clockwise triangles `faces` (M, 3) of vertex indices (any integer dtype).
     #[staticmethod]
-    #[pyo3(signature = (uv, faces, material=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, contact=None, barrier_distance=None, contact_stiffness=None))]
+    #[pyo3(signature = (uv, faces, material=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, contact=None, barrier_distance=None, contact_stiffness=None, friction=None))]
     #[allow(clippy::too_many_arguments)]
     fn from_mesh(
         uv: &Bound<'_, PyAny>,
@@ -470,6 +472,7 @@ impl Sheet {
         contact: Option<bool>,
         barrier_distance: Option<f64>,
         contact_stiffness: Option<f64>,
+        friction: Option<f64>,
     ) -> PyResult<Sheet> {
         let uv = float_rows::<2>(uv, "uv", None)?;
         let faces = index_rows::<3>(faces, "faces")?;
@@ -485,6 +488,7 @@ impl Sheet {
                 enabled: contact,
                 barrier_distance,
                 stiffness: contact_stiffness,
+                friction,
             },
         };
         Sheet::build(mesh, material_of(material)?, &s)
@@ -497,7 +501,7 @@ impl Sheet {
     /// path following, the largest rest-angle change per sub-step in degrees (None: no
     /// limit), as a script's `[solver] max_angle_step`.
     #[staticmethod]
-    #[pyo3(signature = (path, material=None, *, size=None, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, max_angle_step=None, contact=None, barrier_distance=None, contact_stiffness=None))]
+    #[pyo3(signature = (path, material=None, *, size=None, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, max_angle_step=None, contact=None, barrier_distance=None, contact_stiffness=None, friction=None))]
     #[allow(clippy::too_many_arguments)]
     fn from_pattern(
         path: std::path::PathBuf,
@@ -512,6 +516,7 @@ impl Sheet {
         contact: Option<bool>,
         barrier_distance: Option<f64>,
         contact_stiffness: Option<f64>,
+        friction: Option<f64>,
     ) -> PyResult<Sheet> {
         if !shell_core::script::is_pattern(&path) {
             return Err(value_error(format!(
@@ -535,6 +540,7 @@ impl Sheet {
                 enabled: contact,
                 barrier_distance,
                 stiffness: contact_stiffness,
+                friction,
             },
         };
         Sheet::build(mesh, material_of(material)?, &s)

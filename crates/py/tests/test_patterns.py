@@ -98,5 +98,7 @@ def test_contact_is_on_by_default_and_reported(repo: Path) -> None:
 def test_bad_contact_options_are_value_errors() -> None:
     with pytest.raises(ValueError, match="barrier_distance 1.5"):
         Sheet.rectangle(0.1, 0.05, "kami", 0.01, barrier_distance=1.5)
+    with pytest.raises(ValueError, match="friction -0.1"):
+        Sheet.rectangle(0.1, 0.05, "kami", 0.01, friction=-0.1)
     with pytest.raises(ValueError, match="contact needs an implicit integrator"):
         Sheet.rectangle(0.1, 0.05, "kami", 0.01, integrator="explicit-euler", contact=True)

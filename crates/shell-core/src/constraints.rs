@@ -49,6 +49,32 @@ impl Pins {
         self.target.get(v).copied().flatten()
     }
 
+    /// The same pins with each target a fraction `s` of the way from `from` (one position
+    /// per vertex) to it; `s ≥ 1` gives the targets exactly.
+    pub fn toward(&self, from: &[Vec3], s: f64) -> Pins {
+        if s >= 1.0 {
+            return self.clone();
+        }
+        let target = self
+            .target
+            .iter()
+            .enumerate()
+            .map(|(v, t)| t.map(|t| from.get(v).map_or(t, |&f| f + s * (t - f))))
+            .collect();
+        Pins {
+            target,
+            count: self.count,
+        }
+    }
+
+    /// True when any pinned vertex of `x` is away from its target.
+    pub fn moves(&self, x: &[Vec3]) -> bool {
+        self.target
+            .iter()
+            .zip(x)
+            .any(|(t, p)| t.is_some_and(|t| t != *p))
+    }
+
     /// True when `v` is pinned.
     pub fn is_pinned(&self, v: usize) -> bool {
         self.target(v).is_some()

@@ -43,7 +43,7 @@ mod state;
 
 pub use energy::{AngleParam, CreaseModel, MembraneModel};
 pub use error::{CoreError, Element};
-pub use material::{Material, PRESET_NAMES};
+pub use material::{Material, PAPER_FRICTION, PRESET_NAMES};
 pub use model::{EnergyBreakdown, Eval, Hessian, ModelOptions, ShellModel};
 pub use sink::{DenseSink, ElementSink, GradientSink, NullSink, TripletSink};
 

@@ -8,15 +8,25 @@
 use crate::CoreError;
 
 /// An isotropic thin-sheet material: Young's modulus `E` (Pa), Poisson ratio `ν`, thickness `t`
-/// (m) and density `ρ` (kg/m³). Construct with [`Material::new`] (validated) or
-/// [`Material::preset`].
+/// (m), density `ρ` (kg/m³) and the coefficient of friction `μ` of the sheet on itself.
+/// Construct with [`Material::new`] (validated) or [`Material::preset`].
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Material {
     e: f64,
     nu: f64,
     t: f64,
     rho: f64,
+    mu: f64,
 }
+
+/// The coefficient of friction of paper on paper every material starts with: 0.4.
+/// Paper-on-paper coefficients measured with the standard horizontal-plane (TAPPI T 549) and
+/// inclined-plane (TAPPI T 815) methods lie at roughly 0.3–0.6 for uncoated papers, and
+/// differ with the method, the pressure and the paper's surface (G. de Silveira and
+/// I. M. Hutchings, "Determination of the friction of paper and board", Trans. XIth Fund.
+/// Res. Symp., Cambridge 1997, pp. 1329–1353); 0.4 is a value inside that range, not a
+/// measurement of a particular paper. Set another with [`Material::with_friction`].
+pub const PAPER_FRICTION: f64 = 0.4;
 
 /// The preset names [`Material::preset`] knows, in order.
 pub const PRESET_NAMES: [&str; 4] = ["kami", "printer-paper", "cardstock", "cloth-like"];
@@ -47,7 +57,26 @@ impl Material {
         )?;
         check("thickness t", t, t > 0.0, "> 0 m")?;
         check("density rho", rho, rho > 0.0, "> 0 kg/m^3")?;
-        Ok(Material { e, nu, t, rho })
+        Ok(Material {
+            e,
+            nu,
+            t,
+            rho,
+            mu: PAPER_FRICTION,
+        })
+    }
+
+    /// The same material with friction coefficient `mu` (0: frictionless).
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidMaterial`] unless `mu` is finite and at least 0.
+    pub fn with_friction(self, mu: f64) -> Result<Material, CoreError> {
+        if !(mu.is_finite() && mu >= 0.0) {
+            return Err(CoreError::InvalidMaterial(format!(
+                "friction coefficient mu = {mu} must be finite and >= 0"
+            )));
+        }
+        Ok(Material { mu, ..self })
     }
 
     /// A named preset: one of [`PRESET_NAMES`].
@@ -61,6 +90,8 @@ impl Material {
     /// - `"cloth-like"`: a soft sheet for tests, not a calibrated fabric: E = 0.5 MPa, ν = 0.3,
     ///   t = 0.5 mm, 200 g/m² (ρ = 400 kg/m³, the areal mass of a medium cotton fabric). Its
     ///   stretching stiffness E t/(1−ν²) ≈ 275 N/m is in the range cloth simulators use.
+    ///
+    /// All take the friction coefficient [`PAPER_FRICTION`].
     ///
     /// The paper moduli are isotropic stand-ins for the in-plane moduli of machine-made papers,
     /// which lie between about 2 GPa (cross direction) and 8 GPa (machine direction), with
@@ -102,6 +133,10 @@ impl Material {
     /// Density ρ (kg/m³).
     pub fn density(&self) -> f64 {
         self.rho
+    }
+    /// Coefficient of friction μ of the sheet sliding on itself.
+    pub fn friction(&self) -> f64 {
+        self.mu
     }
 
     /// Stretching (membrane) stiffness E t / (1 − ν²), in N/m.

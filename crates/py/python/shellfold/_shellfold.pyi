@@ -73,6 +73,7 @@ class Sheet:
         contact: Optional[bool] = None,
         barrier_distance: Optional[float] = None,
         contact_stiffness: Optional[float] = None,
+        friction: Optional[float] = None,
     ) -> Sheet: ...
     @staticmethod
     def from_mesh(
@@ -88,6 +89,7 @@ class Sheet:
         contact: Optional[bool] = None,
         barrier_distance: Optional[float] = None,
         contact_stiffness: Optional[float] = None,
+        friction: Optional[float] = None,
     ) -> Sheet: ...
     @staticmethod
     def from_pattern(
@@ -104,6 +106,7 @@ class Sheet:
         contact: Optional[bool] = None,
         barrier_distance: Optional[float] = None,
         contact_stiffness: Optional[float] = None,
+        friction: Optional[float] = None,
     ) -> Sheet: ...
     def fold_pattern(
         self,

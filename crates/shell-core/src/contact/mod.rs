@@ -11,6 +11,7 @@
 //! - [`broad`]: candidate pairs from bounding-volume hierarchies over swept boxes;
 //! - [`ccd`]: additive continuous collision detection, which caps every Newton step so that
 //!   no pair closes its gap;
+//! - [`friction`]: lagged smooth Coulomb friction between touching layers;
 //! - [`ContactSet`]: the sheet's primitives and candidates, feeding the solver.
 //!
 //! Which pairs count: every vertex against every face, and every edge against every edge,
@@ -25,6 +26,7 @@ pub mod barrier;
 pub mod broad;
 pub mod ccd;
 pub mod distance;
+pub mod friction;
 mod params;
 mod set;
 
@@ -32,5 +34,6 @@ pub use barrier::{Barrier, Mollifier, PairEnergy};
 pub use broad::{Candidates, Pair};
 pub use ccd::PairShape;
 pub use distance::DistanceType;
+pub use friction::FrictionPair;
 pub use params::ContactParams;
 pub use set::{default_stiffness, ContactEval, ContactSet, ContactTimes, Intersection};

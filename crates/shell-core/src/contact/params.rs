@@ -13,6 +13,13 @@ pub struct ContactParams {
     pub barrier_fraction: f64,
     /// The barrier stiffness κ (J/m²); `None`: [`default_stiffness`] of the material.
     pub stiffness: Option<f64>,
+    /// The coefficient of friction μ between layers; `None`: the material's
+    /// ([`Material::friction`]); 0: frictionless.
+    pub friction: Option<f64>,
+    /// Tangential speeds below this (m/s) count as sticking (friction's smoothing
+    /// `ε = v_s h`, [`super::friction`]). Default 10⁻⁴ m/s: a layer held by friction creeps
+    /// less than 0.1 mm/s.
+    pub stick_speed: f64,
 }
 
 impl Default for ContactParams {
@@ -20,6 +27,8 @@ impl Default for ContactParams {
         ContactParams {
             barrier_fraction: 0.5,
             stiffness: None,
+            friction: None,
+            stick_speed: 1e-4,
         }
     }
 }
@@ -43,7 +52,25 @@ impl ContactParams {
                 ));
             }
         }
+        if let Some(mu) = self.friction {
+            if !(mu >= 0.0 && mu.is_finite()) {
+                return Err(format!(
+                    "contact friction coefficient must be finite and at least 0, got {mu}"
+                ));
+            }
+        }
+        let v = self.stick_speed;
+        if !(v > 0.0 && v.is_finite()) {
+            return Err(format!(
+                "contact stick speed must be positive and finite, got {v} m/s"
+            ));
+        }
         Ok(())
+    }
+
+    /// The friction coefficient for `material`.
+    pub fn friction_for(&self, material: &Material) -> f64 {
+        self.friction.unwrap_or_else(|| material.friction())
     }
 
     /// The barrier these options give for `material`.

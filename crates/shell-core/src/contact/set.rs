@@ -3,11 +3,13 @@
 
 use std::collections::BTreeSet;
 
-use super::barrier::{pair_energy, Barrier, Mollifier, PairEnergy};
+use super::barrier::{pair_energy, Barrier, Mollifier};
 use super::broad::{BroadPhase, Candidates, Pair};
 use super::ccd::{time_of_impact, PairShape};
-use super::distance::{edge_edge_type, point_triangle_type, squared_distance};
+use super::distance::{edge_edge_type, point_triangle_type, squared_distance, DistanceType};
+use super::friction::FrictionPair;
 use super::params::ContactParams;
+use crate::energy::{Mat12, Vec12};
 use crate::{Hessian, Material, ShellModel, Vec3};
 
 /// Two primitives closer than the paper's thickness (or crossing) where none may be.
@@ -27,6 +29,8 @@ pub struct Intersection {
 pub struct ContactEval {
     /// The barrier energy (J).
     pub energy: f64,
+    /// The friction dissipation potential of the lagged friction pairs (J).
+    pub friction: f64,
     /// Pairs within the barrier's reach.
     pub active: usize,
     /// The smallest gap (distance minus thickness) among the candidates (m); `+∞` without
@@ -59,6 +63,11 @@ pub struct ContactSet {
     pub times: ContactTimes,
     /// The last positions known to be free of crossings.
     verified: Vec<Vec3>,
+    /// Friction coefficient μ.
+    mu: f64,
+    /// Friction pairs lagged at the start of the sub-step, and their slip scale `ε` (m).
+    friction: Vec<FrictionPair>,
+    slip_scale: f64,
 }
 
 impl ContactSet {
@@ -86,6 +95,9 @@ impl ContactSet {
             candidates: Candidates::default(),
             times: ContactTimes::default(),
             verified: Vec::new(),
+            mu: params.friction_for(model.material()),
+            friction: Vec::new(),
+            slip_scale: 0.0,
         })
     }
 
@@ -168,36 +180,42 @@ impl ContactSet {
     }
 
     /// Vertex couplings (`a < b`) of the candidates that come within `limit` of each other
-    /// at `x` or at `y`: the pairs likely to be active in a step between them, which a
-    /// sparse Hessian needs room for.
+    /// at `x` or at `y` (the pairs likely to be active in a step between them) and of the
+    /// friction pairs: what a sparse Hessian needs room for.
     pub fn couplings(&self, x: &[Vec3], y: &[Vec3], limit: f64) -> Vec<(usize, usize)> {
         let mut out = Vec::new();
-        for pair in self.pairs() {
-            let v = self.pair_vertices(pair);
-            let near = |p: &[Vec3]| pair_distance(pair, &v.map(|i| p[i])) < limit;
-            if !(near(x) || near(y)) {
-                continue;
-            }
+        let mut couple = |v: [usize; 4]| {
             for i in 0..4 {
                 for j in i + 1..4 {
                     out.push((v[i].min(v[j]), v[i].max(v[j])));
                 }
             }
+        };
+        for pair in self.pairs() {
+            let v = self.pair_vertices(pair);
+            let near = |p: &[Vec3]| pair_distance(pair, &v.map(|i| p[i])) < limit;
+            if near(x) || near(y) {
+                couple(v);
+            }
+        }
+        for f in &self.friction {
+            couple(f.vertices);
         }
         out.sort_unstable();
         out.dedup();
         out
     }
 
-    /// The barrier energy of the candidates at `x`. With `hessian` `Some`, each active pair
-    /// is handed to `sink` with its vertices, gradient and Hessian (the projected kind made
-    /// positive-semidefinite); with `None` only energies are computed and `sink` is not
-    /// called.
+    /// The barrier energy of the candidates at `x`, and the friction potential of the
+    /// lagged friction pairs. With `hessian` `Some`, each active pair and each friction pair
+    /// is handed to `sink` with its vertices, gradient and Hessian (the barrier's projected
+    /// kind made positive-semidefinite; friction's is so by construction); with `None` only
+    /// energies are computed and `sink` is not called.
     pub fn eval(
         &mut self,
         x: &[Vec3],
         hessian: Option<Hessian>,
-        mut sink: impl FnMut([usize; 4], &PairEnergy),
+        mut sink: impl FnMut([usize; 4], &Vec12, &Mat12),
     ) -> ContactEval {
         let t0 = std::time::Instant::now();
         let mut out = ContactEval {
@@ -207,19 +225,7 @@ impl ContactSet {
         for pair in self.pairs() {
             let v = self.pair_vertices(pair);
             let xs = v.map(|i| x[i]);
-            let (ty, mollifier) = match pair {
-                Pair::PointTriangle { .. } => {
-                    (point_triangle_type(&xs[0], &xs[1], &xs[2], &xs[3]), None)
-                }
-                Pair::EdgeEdge { .. } => {
-                    let la = (self.rest[v[1]] - self.rest[v[0]]).norm();
-                    let lb = (self.rest[v[3]] - self.rest[v[2]]).norm();
-                    (
-                        edge_edge_type(&xs[0], &xs[1], &xs[2], &xs[3]),
-                        Some(Mollifier::from_rest_lengths(la, lb)),
-                    )
-                }
-            };
+            let (ty, mollifier) = self.region(pair, &v, &xs);
             let gap = squared_distance(ty, &xs).sqrt() - self.barrier.thickness;
             out.min_gap = out.min_gap.min(gap);
             if gap >= self.barrier.range {
@@ -235,11 +241,78 @@ impl ContactSet {
             if let Some(pe) = pair_energy(&self.barrier, ty, mollifier, &xs, true, project) {
                 out.energy += pe.energy;
                 out.active += 1;
-                sink(v, &pe);
+                sink(v, &pe.grad, &pe.hess);
+            }
+        }
+        for f in &self.friction {
+            let xs = f.vertices.map(|i| x[i]);
+            let (d, g, h) = f.eval(&xs, self.slip_scale, hessian.is_some());
+            out.friction += d;
+            if hessian.is_some() {
+                sink(f.vertices, &g, &h);
             }
         }
         self.times.barrier += t0.elapsed().as_secs_f64();
         out
+    }
+
+    /// Lags friction at `x0`, the start of a sub-step of length `h`: every candidate pair
+    /// the barrier pushes apart there becomes a friction pair ([`super::friction`]). The
+    /// candidates must cover `x0` ([`ContactSet::update`] from `x0`). Without friction
+    /// (μ = 0) there are none.
+    pub fn lag_friction(&mut self, x0: &[Vec3], h: f64) {
+        let t0 = std::time::Instant::now();
+        self.slip_scale = self.params.stick_speed * h;
+        let mut pairs = Vec::new();
+        if self.mu > 0.0 {
+            for pair in self.pairs() {
+                let v = self.pair_vertices(pair);
+                let xs = v.map(|i| x0[i]);
+                let (ty, mollifier) = self.region(pair, &v, &xs);
+                let Some(pe) = pair_energy(&self.barrier, ty, mollifier, &xs, false, false) else {
+                    continue;
+                };
+                let push = -self.barrier.scalar(pe.gap).1;
+                let m = mollifier.map_or(1.0, |m| m.value(edge_cross_squared(&xs)));
+                if push.is_finite() && push * m > 0.0 {
+                    pairs.push(FrictionPair::lag(v, ty, &xs, m * push, self.mu));
+                }
+            }
+        }
+        self.friction = pairs;
+        self.times.barrier += t0.elapsed().as_secs_f64();
+    }
+
+    /// Forgets the lagged friction pairs.
+    pub fn clear_friction(&mut self) {
+        self.friction.clear();
+    }
+
+    /// The lagged friction pairs.
+    pub fn friction_pairs(&self) -> &[FrictionPair] {
+        &self.friction
+    }
+
+    /// The distance region and (edge–edge) mollifier of a pair at `xs`.
+    fn region(
+        &self,
+        pair: Pair,
+        v: &[usize; 4],
+        xs: &[Vec3; 4],
+    ) -> (DistanceType, Option<Mollifier>) {
+        match pair {
+            Pair::PointTriangle { .. } => {
+                (point_triangle_type(&xs[0], &xs[1], &xs[2], &xs[3]), None)
+            }
+            Pair::EdgeEdge { .. } => {
+                let la = (self.rest[v[1]] - self.rest[v[0]]).norm();
+                let lb = (self.rest[v[3]] - self.rest[v[2]]).norm();
+                (
+                    edge_edge_type(&xs[0], &xs[1], &xs[2], &xs[3]),
+                    Some(Mollifier::from_rest_lengths(la, lb)),
+                )
+            }
+        }
     }
 
     /// The largest fraction of the step `dx` from `x` (1 at most) that keeps every candidate

@@ -392,8 +392,8 @@ fn assemble(
         ))
 }
 
-/// Adds the contact barrier's gradient and Hessian at `x` into the buffers; returns its
-/// energy. Contact Hessians are always the projected (positive-semidefinite) kind under
+/// Adds the contact barrier's and friction's gradient and Hessian at `x` into the buffers;
+/// returns their energy. Contact Hessians are always the projected (positive-semidefinite) kind under
 /// [`Hessian::Projected`], exact otherwise.
 fn assemble_contact(
     pat: &Pattern,
@@ -406,13 +406,13 @@ fn assemble_contact(
     let t0 = std::time::Instant::now();
     let mut dropped = 0;
     let (values, grad) = (&mut buf.values, &mut buf.grad);
-    let ce = contact.eval(x, Some(hessian), |verts, pe| {
-        dropped += pat.add_element(values, grad, &verts, pe.grad.as_slice(), pe.hess.as_slice());
+    let ce = contact.eval(x, Some(hessian), |verts, g, h| {
+        dropped += pat.add_element(values, grad, &verts, g.as_slice(), h.as_slice());
     });
     rep.assembly_seconds += t0.elapsed().as_secs_f64();
     rep.contact = ce;
     rep.contact_dropped += dropped;
-    ce.energy
+    ce.energy + ce.friction
 }
 
 /// The Newton direction of one iteration.
@@ -500,10 +500,10 @@ impl LineSearch {
                 .eval(&buf.trial, Eval::Gradient, &mut NullSink)
                 .map(|e| e.total())
                 .unwrap_or(f64::INFINITY)
-                + guards
-                    .contact
-                    .as_deref_mut()
-                    .map_or(0.0, |c| c.eval(&buf.trial, None, |_, _| {}).energy);
+                + guards.contact.as_deref_mut().map_or(0.0, |c| {
+                    let ce = c.eval(&buf.trial, None, |_, _, _| {});
+                    ce.energy + ce.friction
+                });
             rep.line_search_seconds += t1.elapsed().as_secs_f64();
             let phi_trial = e_trial
                 + quadratic(

@@ -2,6 +2,8 @@
 //! that diverges (NaN, Newton failure, energy blow-up), halving and retrying, growing the
 //! sub-step back after easy steps, and giving up with a clear error below a minimum.
 
+use std::borrow::Cow;
+
 use super::explicit::explicit_substep;
 use super::newton::{
     minimize, Buffers, LinearSystem, NewtonFailure, NewtonReport, NewtonSettings, NoLimit,
@@ -276,6 +278,9 @@ pub fn step_with(
         contact_min_gap: f64::INFINITY,
         ..StepDiagnostics::default()
     };
+    // Pins moved since the last step travel to their targets over the step, in proportion
+    // to the time each sub-step reaches: a halved sub-step moves them half as far.
+    let (t_start, pins_from) = (state.t, pins.moves(&state.x).then(|| state.x.clone()));
     let times0 = ws.contact.as_ref().map(|c| c.times).unwrap_or_default();
     let stats0 = ws.solver.as_ref().map(|s| s.stats).unwrap_or_default();
     let floor = 1e-6 * model.material().bending_stiffness();
@@ -287,7 +292,15 @@ pub fn step_with(
             }
         }
         let saved = state.clone();
-        let outcome = substep(params, model, state, pins, schedule, h, ws, floor, limiter);
+        let sub_pins = match &pins_from {
+            Some(from) if state.t + h < t_end - 1e-12 * dt => {
+                Cow::Owned(pins.toward(from, (state.t + h - t_start) / dt))
+            }
+            _ => Cow::Borrowed(pins),
+        };
+        let outcome = substep(
+            params, model, state, &sub_pins, schedule, h, ws, floor, limiter,
+        );
         match outcome {
             Ok(rep) => {
                 model.update_angle_branches(&state.x);
@@ -340,7 +353,7 @@ pub fn step_with(
     diag.kinetic = state.kinetic_energy(&ws.masses);
     if let Some(c) = ws.contact.as_mut() {
         c.set_verified(&state.x);
-        let ce = c.eval(&state.x, None, |_, _| {});
+        let ce = c.eval(&state.x, None, |_, _, _| {});
         diag.contact_pairs = ce.active;
         diag.contact_min_gap = ce.min_gap;
         diag.contact_energy = ce.energy;
@@ -381,8 +394,8 @@ fn substep(
     // Rest angles of the step's end: what the implicit methods solve for. Their work on the
     // sheet shows up as elastic energy at the old positions.
     schedule.apply(model, t1)?;
-    // Pins that moved since the last step jump to their targets now (a prescribed
-    // displacement, not motion to integrate); pinned vertices carry no velocity. With
+    // Pins jump to this sub-step's targets now (a prescribed displacement, not motion to
+    // integrate); pinned vertices carry no velocity. With
     // contact, the jump must not pass the sheet through itself.
     let before_pins = ws.contact.is_some().then(|| state.x.clone());
     for v in 0..state.len() {
@@ -518,7 +531,7 @@ fn implicit_substep(
         }
     }
     if ws.contact.is_some() {
-        x = contact_start(ws, model, pins, &x_old, x)?;
+        x = contact_start(ws, model, pins, &x_old, x, h)?;
     }
     let tolerance = params.step_tolerance * mean_rest_edge(model);
     let mut rep = NewtonReport::default();
@@ -645,17 +658,20 @@ fn x_hat(params: &SolverParams, state: &State, h: f64) -> Vec<Vec3> {
 /// Newton's start under contact: the prediction `x_pred`, or as far towards it from the
 /// current (collision-free) positions `x0` as keeps every pair apart. The candidates found
 /// here cover a motion twice as long, and the pattern gets room for their couplings.
+/// Friction is lagged at `x0` for the sub-step of length `h`.
 fn contact_start(
     ws: &mut Workspace,
     model: &ShellModel,
     pins: &Pins,
     x0: &[Vec3],
     x_pred: Vec<Vec3>,
+    h: f64,
 ) -> Result<Vec<Vec3>, SubstepFailure> {
     let c = ws.contact.as_mut().expect("contact on");
     let dx: Vec<Vec3> = x_pred.iter().zip(x0).map(|(a, b)| a - b).collect();
     let far: Vec<Vec3> = x0.iter().zip(&dx).map(|(a, d)| a + 2.0 * d).collect();
     c.update(x0, &far);
+    c.lag_friction(x0, h);
     let alpha = c.max_step(x0, &dx);
     let couplings = c.couplings(x0, &x_pred, 2.0 * c.barrier().reach());
     ws.ensure_couplings(model, pins, x0, &couplings)

@@ -130,6 +130,10 @@ pub struct ContactSpec {
     /// barrier range squared.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub stiffness: Option<f64>,
+    /// The coefficient of friction between layers, at least 0 (0: frictionless). Default:
+    /// the material's ([`crate::PAPER_FRICTION`] for every preset).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
 }
 
 impl ContactSpec {
@@ -166,6 +170,12 @@ impl ContactSpec {
                 return Err(format!("stiffness {k} must be positive J/m²"));
             }
             c.stiffness = Some(k);
+        }
+        if let Some(mu) = self.friction {
+            if !(mu >= 0.0 && mu.is_finite()) {
+                return Err(format!("friction {mu} must be finite and at least 0"));
+            }
+            c.friction = Some(mu);
         }
         Ok(Some(c))
     }

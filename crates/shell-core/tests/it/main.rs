@@ -5,6 +5,7 @@ mod common;
 
 mod assembly;
 mod contact_fold;
+mod contact_friction;
 mod contact_kernels;
 mod cylinder;
 mod fd_elements;
