@@ -602,6 +602,28 @@ impl Simulation {
         k
     }
 
+    /// Pins vertex `v` at `at`, or moves its target there: the vertex travels to it over
+    /// the next step (a prescribed motion; with contact, one that would take the sheet
+    /// through itself fails the step).
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] for a vertex out of range or a non-finite target.
+    pub fn pin_at(&mut self, v: usize, at: Vec3) -> Result<(), SimError> {
+        let n = self.mesh.n_vertices();
+        if v >= n {
+            return Err(SimError::Invalid(format!(
+                "vertex {v} out of range (the sheet has {n})"
+            )));
+        }
+        if !at.iter().all(|c| c.is_finite()) {
+            return Err(SimError::Invalid(format!(
+                "pin target of vertex {v} must be finite, got {at:?}"
+            )));
+        }
+        self.pins.pin(v, at);
+        Ok(())
+    }
+
     /// Releases the vertices selected by `select(uv)`.
     pub fn unpin_where(&mut self, select: impl Fn([f64; 2]) -> bool) -> usize {
         let mut k = 0;

@@ -37,7 +37,7 @@
 use std::sync::OnceLock;
 
 use fold_mesh::{Mesh, Resolution};
-use nalgebra::{Rotation3, Unit};
+use nalgebra::{Rotation3, Unit, Vector3};
 use shell_core::contact::ContactParams;
 use shell_core::{
     energy::AngleParam, CreaseLine, Integrator, Material, ModelOptions, Ramp, SimError, Simulation,
@@ -1374,4 +1374,76 @@ fn diagnostics_report_contact() {
     assert!(touching >= 30, "{touching} steps in touch");
     assert!(r.diags[..50].iter().all(|d| d.contact_pairs == 0));
     assert!(r.diags.last().unwrap().contact_pairs > 0);
+}
+
+// ---------------------------------------------------------------------------------------
+// 6. A crumple
+// ---------------------------------------------------------------------------------------
+
+/// A crumple: the sheet (0.1 × 0.03 m, left edge fixed) is wound onto its own right end.
+/// The clamp, every vertex within 6 mm of the right edge, is pinned and moved rigidly: it
+/// turns about its middle line (along y) at half a turn per second and moves left by its
+/// perimeter (12 mm) per turn, so the paper winds onto it, one layer on the next, pressed
+/// against the clamp's sharp edges. Over 2 s (one turn) the run must finish, never hold
+/// NaN, never cross itself (every frame checked with the independent triangle test), keep
+/// every pair at least `t` apart, and be in contact for real (measured: up to 20 pairs
+/// within reach, gaps down to 0.012 t). Winding on to 1.5 turns fails (sub-steps near
+/// 2·10⁻⁵ s, Newton does not converge) where the pinched layer's gap falls below 0.01 t.
+#[test]
+fn a_crumple_between_moving_pins_finishes_without_crossing() {
+    let (width, height) = (0.1, 0.03);
+    let mesh = Mesh::rectangle(width, height, Resolution::EdgeLength(EDGE)).unwrap();
+    let mut p = SolverParams::new(Integrator::BackwardEuler);
+    p.contact = Some(ContactParams::default());
+    let mut sim = Simulation::new(mesh, kami(), ModelOptions::default(), p).unwrap();
+    sim.pin_where(|q| q[0] < 1e-9);
+    let core = 0.006;
+    let clamp: Vec<(usize, Vec3)> = sim
+        .mesh()
+        .vertices()
+        .filter(|&v| sim.mesh().uv(v)[0] > width - core - 1e-9)
+        .map(|v| (v.idx(), sim.state().x[v.idx()]))
+        .collect();
+    let axis_x = width - core / 2.0;
+    let t = thickness();
+    let (dt, steps) = (0.01, 200);
+    let ps = pair_set(&sim);
+    let (mut most_pairs, mut smallest_gap) = (0, f64::INFINITY);
+    for i in 1..=steps {
+        let theta = std::f64::consts::PI * i as f64 * dt;
+        let shift = 2.0 * core * theta / (2.0 * std::f64::consts::PI);
+        let turn = Rotation3::from_axis_angle(&Vector3::y_axis(), -theta);
+        for &(v, x0) in &clamp {
+            let at =
+                turn * (x0 - Vec3::new(axis_x, 0.0, 0.0)) + Vec3::new(axis_x - shift, 0.0, 0.0);
+            sim.pin_at(v, at).unwrap();
+        }
+        let d = sim.step(dt).unwrap_or_else(|e| panic!("step {i}: {e}"));
+        let x = &sim.state().x;
+        assert!(all_finite(x), "step {i}: NaN");
+        let c = crossing_faces(&ps.faces, x);
+        assert!(
+            c.is_empty(),
+            "step {i}: faces {:?} cross",
+            &c[..c.len().min(5)]
+        );
+        if let Some((pair, d)) = ps.closest(x, t) {
+            panic!("step {i}: {} are {:.3} t apart", ps.describe(pair), d / t);
+        }
+        most_pairs = most_pairs.max(d.contact_pairs);
+        smallest_gap = smallest_gap.min(d.contact_min_gap);
+    }
+    eprintln!(
+        "crumple: up to {most_pairs} pairs within reach, smallest gap {:.3} t",
+        smallest_gap / t
+    );
+    assert!(
+        most_pairs >= 10,
+        "only {most_pairs} pairs ever came within reach"
+    );
+    assert!(
+        smallest_gap < 0.1 * t,
+        "the layers never pressed: gap {:.3} t",
+        smallest_gap / t
+    );
 }
