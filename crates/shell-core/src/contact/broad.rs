@@ -88,13 +88,29 @@ impl BroadPhase {
         x0: &[Vec3],
         x1: &[Vec3],
         reach: f64,
+        keep: impl FnMut(Pair) -> bool,
+    ) -> Candidates {
+        let lo: Vec<Vec3> = x0.iter().zip(x1).map(|(a, b)| a.inf(b)).collect();
+        let hi: Vec<Vec3> = x0.iter().zip(x1).map(|(a, b)| a.sup(b)).collect();
+        self.candidates_within(faces, edges, &lo, &hi, reach, keep)
+    }
+
+    /// As [`BroadPhase::candidates`] for vertices anywhere in the boxes `lo`–`hi` (one per
+    /// vertex).
+    pub fn candidates_within(
+        &mut self,
+        faces: &[[usize; 3]],
+        edges: &[[usize; 2]],
+        lo: &[Vec3],
+        hi: &[Vec3],
+        reach: f64,
         mut keep: impl FnMut(Pair) -> bool,
     ) -> Candidates {
         let r = 0.5 * reach;
         self.lo.clear();
-        self.lo.extend(x0.iter().zip(x1).map(|(a, b)| a.inf(b)));
+        self.lo.extend_from_slice(lo);
         self.hi.clear();
-        self.hi.extend(x0.iter().zip(x1).map(|(a, b)| a.sup(b)));
+        self.hi.extend_from_slice(hi);
         let (lo, hi) = (&self.lo, &self.hi);
         self.face_boxes.clear();
         self.face_boxes
@@ -104,14 +120,14 @@ impl BroadPhase {
             .extend(edges.iter().map(|e| swept_box(e, lo, hi, r)));
         // Vertices of faces only (a vertex outside every face touches nothing), indexed by
         // their position in `self.vertex_ids`.
-        let mut used = vec![false; x0.len()];
+        let mut used = vec![false; lo.len()];
         for f in faces {
             for &v in f {
                 used[v] = true;
             }
         }
         self.vertex_ids.clear();
-        self.vertex_ids.extend((0..x0.len()).filter(|&v| used[v]));
+        self.vertex_ids.extend((0..lo.len()).filter(|&v| used[v]));
         self.vertex_boxes.clear();
         let ids = &self.vertex_ids;
         self.vertex_boxes

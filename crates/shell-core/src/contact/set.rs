@@ -58,6 +58,11 @@ pub struct ContactSet {
     edges: Vec<[usize; 2]>,
     rest: Vec<Vec3>,
     broad: BroadPhase,
+    /// Pairs whose primitives come within reach for some positions inside `cover` (a box per
+    /// vertex): every motion inside it takes its candidates from these, without a tree query.
+    cached: Candidates,
+    cover: Option<Cover>,
+    tree_queries: usize,
     candidates: Candidates,
     /// Time spent so far, by part.
     pub times: ContactTimes,
@@ -92,6 +97,9 @@ impl ContactSet {
             edges: edges.into_iter().collect(),
             rest: model.rest_positions().to_vec(),
             broad: BroadPhase::new(),
+            cached: Candidates::default(),
+            cover: None,
+            tree_queries: 0,
             candidates: Candidates::default(),
             times: ContactTimes::default(),
             verified: Vec::new(),
@@ -134,6 +142,12 @@ impl ContactSet {
         self.faces == model.faces() && self.rest.len() == model.n_vertices()
     }
 
+    /// How many [`ContactSet::update`] calls queried the trees (the others took their
+    /// candidates from a cover).
+    pub fn tree_queries(&self) -> usize {
+        self.tree_queries
+    }
+
     /// The current candidates.
     pub fn candidates(&self) -> &Candidates {
         &self.candidates
@@ -151,18 +165,52 @@ impl ContactSet {
     ///
     /// Pairs within reach in the flat sheet (neighbours that share no vertex, or the two
     /// sides of a cut) are left out: the membrane, not contact, keeps those apart.
+    ///
+    /// The trees are queried for a cover of the motion (each vertex's box over it grown by
+    /// the reach), and the pairs found there serve every later motion that stays inside it,
+    /// each filtered as above: the candidates are the same as a fresh query's, in the same
+    /// order. A sub-step's first query covers twice the predicted motion, and its Newton
+    /// iterations mostly stay inside, so the trees are queried about once per sub-step
+    /// rather than once per iteration.
     pub fn update(&mut self, x0: &[Vec3], x1: &[Vec3]) {
         let t0 = std::time::Instant::now();
         let reach = self.barrier.reach();
-        let (faces, edges, rest) = (&self.faces, &self.edges, &self.rest);
-        self.candidates = self.broad.candidates(faces, edges, x0, x1, reach, |pair| {
+        if !self.cover.as_ref().is_some_and(|c| c.contains(x0, x1)) {
+            let cover = Cover::around(x0, x1, reach);
+            let (faces, edges, rest) = (&self.faces, &self.edges, &self.rest);
+            self.cached =
+                self.broad
+                    .candidates_within(faces, edges, &cover.lo, &cover.hi, reach, |pair| {
+                        let v = pair_vertices(faces, edges, pair);
+                        shape_of(pair).distance(&v.map(|i| rest[i])) >= reach
+                    });
+            self.cover = Some(cover);
+            self.tree_queries += 1;
+        }
+        let (faces, edges) = (&self.faces, &self.edges);
+        let within = |pair: Pair| {
             let shape = shape_of(pair);
             let v = pair_vertices(faces, edges, pair);
             let a = v.map(|i| x0[i]);
             let d = v.map(|i| x1[i] - x0[i]);
-            shape.distance(&a) - shape.max_approach(&d) < reach
-                && shape.distance(&v.map(|i| rest[i])) >= reach
-        });
+            swept_boxes_meet(shape, &v, x0, x1, reach)
+                && shape.distance(&a) - shape.max_approach(&d) < reach
+        };
+        let c = &self.cached;
+        self.candidates = Candidates {
+            point_triangle: c
+                .point_triangle
+                .iter()
+                .copied()
+                .filter(|&(vertex, face)| within(Pair::PointTriangle { vertex, face }))
+                .collect(),
+            edge_edge: c
+                .edge_edge
+                .iter()
+                .copied()
+                .filter(|&(a, b)| within(Pair::EdgeEdge { a, b }))
+                .collect(),
+        };
         self.times.broad += t0.elapsed().as_secs_f64();
     }
 
@@ -391,6 +439,62 @@ impl ContactSet {
             }
         }
     }
+}
+
+/// A box per vertex that motions may move inside without a new tree query.
+#[derive(Clone)]
+struct Cover {
+    lo: Vec<Vec3>,
+    hi: Vec<Vec3>,
+}
+
+impl Cover {
+    /// The boxes of the motion `x0 → x1`, each grown by `slack`.
+    fn around(x0: &[Vec3], x1: &[Vec3], slack: f64) -> Cover {
+        let grow = Vec3::repeat(slack);
+        Cover {
+            lo: x0.iter().zip(x1).map(|(a, b)| a.inf(b) - grow).collect(),
+            hi: x0.iter().zip(x1).map(|(a, b)| a.sup(b) + grow).collect(),
+        }
+    }
+
+    /// True when every vertex of `x0` and `x1` lies in its box.
+    fn contains(&self, x0: &[Vec3], x1: &[Vec3]) -> bool {
+        let inside = |x: &[Vec3]| {
+            x.len() == self.lo.len()
+                && x.iter()
+                    .zip(self.lo.iter().zip(&self.hi))
+                    .all(|(p, (l, h))| (0..3).all(|k| p[k] >= l[k] && p[k] <= h[k]))
+        };
+        inside(x0) && inside(x1)
+    }
+}
+
+/// True when the pair's primitives' boxes over the motion `x0 → x1`, each grown by half the
+/// reach, overlap (the broad phase's test, for one pair).
+fn swept_boxes_meet(
+    shape: PairShape,
+    v: &[usize; 4],
+    x0: &[Vec3],
+    x1: &[Vec3],
+    reach: f64,
+) -> bool {
+    let split = match shape {
+        PairShape::PointTriangle => 1,
+        PairShape::EdgeEdge => 2,
+    };
+    let bounds = |vs: &[usize]| {
+        let (mut lo, mut hi) = (x0[vs[0]].inf(&x1[vs[0]]), x0[vs[0]].sup(&x1[vs[0]]));
+        for &i in &vs[1..] {
+            lo = lo.inf(&x0[i].inf(&x1[i]));
+            hi = hi.sup(&x0[i].sup(&x1[i]));
+        }
+        (lo, hi)
+    };
+    let ((la, ha), (lb, hb)) = (bounds(&v[..split]), bounds(&v[split..]));
+    (0..3).all(|k| {
+        la[k] - 0.5 * reach <= hb[k] + 0.5 * reach && lb[k] - 0.5 * reach <= ha[k] + 0.5 * reach
+    })
 }
 
 fn edge_cross_squared(x: &[Vec3; 4]) -> f64 {

@@ -18,7 +18,7 @@ use shell_core::contact::friction::{closest_weights, f0, FrictionPair};
 use shell_core::contact::ContactParams;
 use shell_core::{Integrator, Material, ModelOptions, Simulation, SolverParams, Vec3};
 
-use crate::common::rng;
+use crate::common::{grid, rng};
 
 /// Distance between a point and a triangle by dense sampling of the triangle (an upper bound
 /// that converges on the distance).
@@ -217,31 +217,6 @@ fn sliding_friction_has_the_coulomb_magnitude_and_opposes_the_slip() {
 // ---------------------------------------------------------------------------------------
 // A flap on a tilted sheet
 // ---------------------------------------------------------------------------------------
-
-/// A grid of `nx` × `ny` cells of `cell` metres with lower-left corner at `origin`, appended
-/// to `uv` and `tris`.
-fn grid(
-    uv: &mut Vec<[f64; 2]>,
-    tris: &mut Vec<[u32; 3]>,
-    origin: [f64; 2],
-    nx: usize,
-    ny: usize,
-    cell: f64,
-) {
-    let base = uv.len() as u32;
-    for j in 0..=ny {
-        for i in 0..=nx {
-            uv.push([origin[0] + i as f64 * cell, origin[1] + j as f64 * cell]);
-        }
-    }
-    let id = |i: usize, j: usize| base + (j * (nx + 1) + i) as u32;
-    for j in 0..ny {
-        for i in 0..nx {
-            tris.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
-            tris.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
-        }
-    }
-}
 
 const G: f64 = 9.81;
 const DT: f64 = 0.01;

@@ -1380,3 +1380,63 @@ fn broad_phase_finds_every_pair_within_reach() {
     report.push((want.len(), got.len()));
     eprintln!("broad phase: (pairs within reach, candidates) per round {report:?}");
 }
+
+/// `ContactSet::update` takes its candidates from a cover of an earlier motion when the new
+/// one stays inside: they must be those of a fresh set (whose first query has no cover),
+/// pair for pair and in order, for motions inside the cover and outside it.
+#[test]
+fn contact_set_candidates_do_not_depend_on_the_cover() {
+    use shell_core::contact::{ContactParams, ContactSet};
+    use shell_core::{Material, ModelOptions, ShellModel};
+    let mut r = rng(602);
+    let (mut uv, mut tris) = (Vec::new(), Vec::new());
+    grid(&mut uv, &mut tris, [0.0, 0.0], 8, 6, 0.003);
+    let n_lower = uv.len();
+    grid(&mut uv, &mut tris, [0.05, 0.0], 6, 5, 0.003);
+    let mesh = Mesh::from_triangles(uv.clone(), &tris).unwrap();
+    let kami = Material::preset("kami").unwrap();
+    let model = ShellModel::new(&mesh, &kami, &ModelOptions::default()).unwrap();
+    let t = kami.thickness();
+    // The second grid lies on the first, 1.3 t above it, turned a little.
+    let x0: Vec<Vec3> = uv
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            if i < n_lower {
+                Vec3::new(p[0], p[1], 0.0)
+            } else {
+                let (u, v) = (p[0] - 0.05 + 0.002, p[1] + 0.001);
+                Vec3::new(0.995 * u - 0.1 * v, 0.1 * u + 0.995 * v, 1.3 * t)
+            }
+        })
+        .collect();
+    let params = ContactParams::default();
+    let mut kept = ContactSet::new(&model, &params).unwrap();
+    let noise = |r: &mut ChaCha8Rng, x: &[Vec3], amp: f64| -> Vec<Vec3> {
+        x.iter().map(|p| p + rand_vec(r, amp)).collect()
+    };
+    let mut x = x0.clone();
+    let mut inside = 0;
+    for round in 0..30 {
+        // Every fifth motion is large (a new cover), the others small (mostly inside).
+        let amp = if round % 5 == 0 { 2.0 * t } else { 0.05 * t };
+        let y = noise(&mut r, &x, amp);
+        kept.update(&x, &y);
+        let mut fresh = ContactSet::new(&model, &params).unwrap();
+        fresh.update(&x, &y);
+        assert_eq!(kept.candidates(), fresh.candidates(), "round {round}");
+        if !kept.candidates().is_empty() {
+            inside += 1;
+        }
+        x = if round % 2 == 0 { y } else { x };
+    }
+    assert!(
+        inside > 10,
+        "only {inside} rounds had candidates to compare"
+    );
+    let queries = kept.tree_queries();
+    assert!(
+        (6..=20).contains(&queries),
+        "{queries} tree queries for 30 motions: the covers were not used, or always"
+    );
+}

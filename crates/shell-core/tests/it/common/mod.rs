@@ -101,3 +101,28 @@ pub fn rand_rest_triangle(r: &mut ChaCha8Rng, scale: f64) -> [[f64; 2]; 3] {
         }
     }
 }
+
+/// A grid of `nx` × `ny` cells of `cell` metres with lower-left corner at `origin`, appended
+/// to `uv` and `tris`.
+pub fn grid(
+    uv: &mut Vec<[f64; 2]>,
+    tris: &mut Vec<[u32; 3]>,
+    origin: [f64; 2],
+    nx: usize,
+    ny: usize,
+    cell: f64,
+) {
+    let base = uv.len() as u32;
+    for j in 0..=ny {
+        for i in 0..=nx {
+            uv.push([origin[0] + i as f64 * cell, origin[1] + j as f64 * cell]);
+        }
+    }
+    let id = |i: usize, j: usize| base + (j * (nx + 1) + i) as u32;
+    for j in 0..ny {
+        for i in 0..nx {
+            tris.push([id(i, j), id(i + 1, j), id(i + 1, j + 1)]);
+            tris.push([id(i, j), id(i + 1, j + 1), id(i, j + 1)]);
+        }
+    }
+}
