@@ -24,6 +24,7 @@ pub fn write_png(path: &std::path::Path, w: u32, h: u32, rgb: &[u8]) -> Result<(
 }
 
 /// The positive finite values' range widened by 1.5 each way for a log axis, or `empty`.
+#[allow(dead_code)] // not every bench that includes this file draws a log axis
 pub fn log_range(v: impl Iterator<Item = f64>, empty: (f64, f64)) -> (f64, f64) {
     let (lo, hi) = v
         .filter(|x| x.is_finite() && *x > 0.0)

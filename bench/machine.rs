@@ -30,3 +30,21 @@ pub fn cpu() -> String {
 pub fn cores() -> usize {
     std::thread::available_parallelism().map_or(0, |n| n.get())
 }
+
+#[allow(dead_code)] // not every bench that includes this file records it
+/// Tracked files with uncommitted changes ("commit" names the base the measured code was
+/// built on; these are what differed from it).
+pub fn uncommitted() -> Vec<String> {
+    std::process::Command::new("git")
+        .args(["status", "--porcelain", "--untracked-files=no"])
+        .output()
+        .ok()
+        .and_then(|o| String::from_utf8(o.stdout).ok())
+        .map(|s| {
+            s.lines()
+                .filter_map(|l| l.get(3..))
+                .map(str::to_string)
+                .collect()
+        })
+        .unwrap_or_default()
+}

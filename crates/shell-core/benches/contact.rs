@@ -99,23 +99,6 @@ fn median_s(reps: usize, mut f: impl FnMut()) -> f64 {
     )
 }
 
-/// Tracked files with uncommitted changes ("commit" names the base the measured code was
-/// built on; these are what differed from it).
-fn uncommitted() -> Vec<String> {
-    std::process::Command::new("git")
-        .args(["status", "--porcelain", "--untracked-files=no"])
-        .output()
-        .ok()
-        .and_then(|o| String::from_utf8(o.stdout).ok())
-        .map(|s| {
-            s.lines()
-                .filter_map(|l| l.get(3..))
-                .map(str::to_string)
-                .collect()
-        })
-        .unwrap_or_default()
-}
-
 // ---------------------------------------------------------------------------------------
 // 1. Broad phase
 // ---------------------------------------------------------------------------------------
@@ -560,7 +543,7 @@ fn main() {
     let doc = json!({
         "bench": "contact",
         "commit": machine::commit(),
-        "uncommitted": uncommitted(),
+        "uncommitted": machine::uncommitted(),
         "cpu": machine::cpu(),
         "cores": machine::cores(),
         "material": "kami",

@@ -35,6 +35,29 @@ pub struct Barrier {
     pub thickness: f64,
 }
 
+/// An energy of a pair's gap `g`: the barrier, or the penalty baseline
+/// ([`super::penalty::Penalty`]).
+pub trait GapLaw {
+    /// The energy and its first two derivatives at gap `g`; zeros at or beyond the range.
+    fn scalar(&self, g: f64) -> (f64, f64, f64);
+    /// The range of gaps it acts on (m).
+    fn range(&self) -> f64;
+    /// The distance the gap is measured from (m).
+    fn thickness(&self) -> f64;
+}
+
+impl GapLaw for Barrier {
+    fn scalar(&self, g: f64) -> (f64, f64, f64) {
+        Barrier::scalar(self, g)
+    }
+    fn range(&self) -> f64 {
+        self.range
+    }
+    fn thickness(&self) -> f64 {
+        self.thickness
+    }
+}
+
 impl Barrier {
     /// `b(g)`, `b′(g)`, `b″(g)`; `+∞` at or below zero gap, zeros at or beyond the range.
     pub fn scalar(&self, g: f64) -> (f64, f64, f64) {
@@ -103,16 +126,18 @@ pub struct PairEnergy {
     pub gap: f64,
 }
 
-/// One pair's energy, gradient and (when asked for) Hessian at `x` (vertex order of
-/// [`super::distance`]); `None` when the pair is beyond the barrier's reach. The gap must be
-/// positive (the caller's continuous collision detection keeps it so); at or below zero the
-/// energy is `+∞` with zero derivatives.
+/// One pair's energy under `law` (the barrier, or the penalty baseline), gradient and (when
+/// asked for) Hessian at `x` (vertex order of [`super::distance`]); `None` when the pair is
+/// beyond the law's reach. Under the barrier the gap must be positive (the caller's
+/// continuous collision detection keeps it so); at or below zero the energy is `+∞` with
+/// zero derivatives. Primitives that touch (distance 0, where the distance has no
+/// gradient) get the law's energy with zero derivatives.
 ///
 /// `project`: replace the Hessian by its nearest positive-semidefinite matrix (eigenvalues
 /// clamped at zero), as the barrier's curvature along the distance is positive but the
 /// curvature of the distance itself is not.
 pub fn pair_energy(
-    barrier: &Barrier,
+    law: &impl GapLaw,
     ty: DistanceType,
     mollifier: Option<Mollifier>,
     x: &[Vec3; 4],
@@ -121,14 +146,14 @@ pub fn pair_energy(
 ) -> Option<PairEnergy> {
     let (s, ds, dds) = squared_distance_derivatives(ty, x);
     let d = s.sqrt();
-    let gap = d - barrier.thickness;
-    if gap >= barrier.range {
+    let gap = d - law.thickness();
+    if gap >= law.range() {
         return None;
     }
-    let (b, db, ddb) = barrier.scalar(gap);
-    if !b.is_finite() {
+    let (b, db, ddb) = law.scalar(gap);
+    if !b.is_finite() || d == 0.0 {
         return Some(PairEnergy {
-            energy: f64::INFINITY,
+            energy: b,
             grad: Vec12::zeros(),
             hess: Mat12::zeros(),
             gap,

@@ -12,6 +12,7 @@
 //! - [`ccd`]: additive continuous collision detection, which caps every Newton step so that
 //!   no pair closes its gap;
 //! - [`friction`]: lagged smooth Coulomb friction between touching layers;
+//! - [`penalty`]: a plain penalty spring, the baseline the barrier is compared with;
 //! - [`ContactSet`]: the sheet's primitives and candidates, feeding the solver.
 //!
 //! Which pairs count: every vertex against every face, and every edge against every edge,
@@ -28,6 +29,7 @@ pub mod ccd;
 pub mod distance;
 pub mod friction;
 mod params;
+pub mod penalty;
 mod set;
 
 pub use barrier::{Barrier, Mollifier, PairEnergy};
@@ -35,5 +37,5 @@ pub use broad::{Candidates, Pair};
 pub use ccd::PairShape;
 pub use distance::DistanceType;
 pub use friction::FrictionPair;
-pub use params::ContactParams;
+pub use params::{ContactMethod, ContactParams};
 pub use set::{default_stiffness, ContactEval, ContactSet, ContactTimes, Intersection};

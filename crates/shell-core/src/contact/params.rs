@@ -4,9 +4,22 @@ use super::barrier::Barrier;
 use super::set::default_stiffness;
 use crate::Material;
 
+/// The contact law.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum ContactMethod {
+    /// The log barrier with continuous collision detection: layers never cross.
+    #[default]
+    Barrier,
+    /// A plain penalty spring without collision detection ([`super::penalty`]): a baseline
+    /// that can tunnel, for comparisons.
+    Penalty,
+}
+
 /// How layers of the sheet keep apart.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct ContactParams {
+    /// The contact law. Default: the barrier.
+    pub method: ContactMethod,
     /// The barrier's range ĝ as a fraction of the paper's thickness, in (0, 1]: pairs closer
     /// than `t + ĝ` push apart. Default 0.5, so touching layers' mid-surfaces end between `t`
     /// and `1.5 t` apart.
@@ -25,6 +38,7 @@ pub struct ContactParams {
 impl Default for ContactParams {
     fn default() -> Self {
         ContactParams {
+            method: ContactMethod::Barrier,
             barrier_fraction: 0.5,
             stiffness: None,
             friction: None,

@@ -3,12 +3,13 @@
 
 use std::collections::BTreeSet;
 
-use super::barrier::{pair_energy, Barrier, Mollifier};
+use super::barrier::{pair_energy, Barrier, GapLaw, Mollifier};
 use super::broad::{BroadPhase, Candidates, Pair};
 use super::ccd::{time_of_impact, PairShape};
 use super::distance::{edge_edge_type, point_triangle_type, squared_distance, DistanceType};
 use super::friction::FrictionPair;
-use super::params::ContactParams;
+use super::params::{ContactMethod, ContactParams};
+use super::penalty::Penalty;
 use crate::energy::{Mat12, Vec12};
 use crate::{Hessian, Material, ShellModel, Vec3};
 
@@ -54,6 +55,8 @@ pub struct ContactTimes {
 pub struct ContactSet {
     params: ContactParams,
     barrier: Barrier,
+    /// The law pairs' energies follow: the barrier, or the penalty baseline.
+    law: Law,
     faces: Vec<[usize; 3]>,
     edges: Vec<[usize; 2]>,
     rest: Vec<Vec3>,
@@ -90,9 +93,14 @@ impl ContactSet {
                 edges.insert([a.min(b), a.max(b)]);
             }
         }
+        let law = match params.method {
+            ContactMethod::Barrier => Law::Barrier(barrier),
+            ContactMethod::Penalty => Law::Penalty(Penalty::matching(&barrier)),
+        };
         Ok(ContactSet {
             params: *params,
             barrier,
+            law,
             faces,
             edges: edges.into_iter().collect(),
             rest: model.rest_positions().to_vec(),
@@ -281,12 +289,12 @@ impl ContactSet {
             }
             let Some(kind) = hessian else {
                 let m = mollifier.map_or(1.0, |m| m.value(edge_cross_squared(&xs)));
-                out.energy += m * self.barrier.scalar(gap).0;
+                out.energy += m * self.law.scalar(gap).0;
                 out.active += 1;
                 continue;
             };
             let project = kind == Hessian::Projected;
-            if let Some(pe) = pair_energy(&self.barrier, ty, mollifier, &xs, true, project) {
+            if let Some(pe) = pair_energy(&self.law, ty, mollifier, &xs, true, project) {
                 out.energy += pe.energy;
                 out.active += 1;
                 sink(v, &pe.grad, &pe.hess);
@@ -317,10 +325,10 @@ impl ContactSet {
                 let v = self.pair_vertices(pair);
                 let xs = v.map(|i| x0[i]);
                 let (ty, mollifier) = self.region(pair, &v, &xs);
-                let Some(pe) = pair_energy(&self.barrier, ty, mollifier, &xs, false, false) else {
+                let Some(pe) = pair_energy(&self.law, ty, mollifier, &xs, false, false) else {
                     continue;
                 };
-                let push = -self.barrier.scalar(pe.gap).1;
+                let push = -self.law.scalar(pe.gap).1;
                 let m = mollifier.map_or(1.0, |m| m.value(edge_cross_squared(&xs)));
                 if push.is_finite() && push * m > 0.0 {
                     pairs.push(FrictionPair::lag(v, ty, &xs, m * push, self.mu));
@@ -365,8 +373,12 @@ impl ContactSet {
 
     /// The largest fraction of the step `dx` from `x` (1 at most) that keeps every candidate
     /// pair apart (continuous collision detection over the candidates, which must cover the
-    /// motion: [`ContactSet::update`] with `x` and `x + dx`).
+    /// motion: [`ContactSet::update`] with `x` and `x + dx`). Under the penalty baseline
+    /// nothing is capped (1).
     pub fn max_step(&mut self, x: &[Vec3], dx: &[Vec3]) -> f64 {
+        if matches!(self.law, Law::Penalty(_)) {
+            return 1.0;
+        }
         let t0 = std::time::Instant::now();
         let mut t: f64 = 1.0;
         for pair in self.pairs() {
@@ -394,7 +406,10 @@ impl ContactSet {
         self.close_pair(x).or_else(|| self.edge_through_face(x))
     }
 
-    fn edge_through_face(&self, x: &[Vec3]) -> Option<Intersection> {
+    /// The first edge that passes through a face at `x` (primitives sharing a vertex left
+    /// out), if any: the sheet crosses itself. As [`ContactSet::intersection`], after
+    /// [`ContactSet::update`] with `x` and `x`.
+    pub fn edge_through_face(&self, x: &[Vec3]) -> Option<Intersection> {
         for (e, f) in self.broad.edge_face_overlaps() {
             let (ev, fv) = (self.edges[e], self.faces[f]);
             if ev.iter().any(|v| fv.contains(v)) {
@@ -437,6 +452,34 @@ impl ContactSet {
             Pair::EdgeEdge { a, b } => {
                 format!("edges {:?} and {:?}", self.edges[a], self.edges[b])
             }
+        }
+    }
+}
+
+/// The law of the pairs' energies.
+#[derive(Copy, Clone, Debug)]
+enum Law {
+    Barrier(Barrier),
+    Penalty(Penalty),
+}
+
+impl GapLaw for Law {
+    fn scalar(&self, g: f64) -> (f64, f64, f64) {
+        match self {
+            Law::Barrier(b) => b.scalar(g),
+            Law::Penalty(p) => p.scalar(g),
+        }
+    }
+    fn range(&self) -> f64 {
+        match self {
+            Law::Barrier(b) => b.range,
+            Law::Penalty(p) => p.range,
+        }
+    }
+    fn thickness(&self) -> f64 {
+        match self {
+            Law::Barrier(b) => b.thickness,
+            Law::Penalty(p) => p.thickness,
         }
     }
 }
