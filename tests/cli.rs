@@ -350,6 +350,11 @@ fn every_script_error_names_its_place_exits_2_and_writes_nothing() {
             &["explicit.toml:9:", "contact needs an implicit integrator"],
         ),
         (
+            "sequence.toml",
+            format!("{PAPER}\n[[step]]\nop = \"fold-creases\"\nfolds = [0]\nangles = [90, 45]\n"),
+            &["sequence.toml:6:", "step 1", "2 angles for 1 folds"],
+        ),
+        (
             "thick.toml",
             "[paper]\nwidth = 0.1\nheight = 0.1\nmaterial = { youngs_modulus = 4e9, poisson = 0.3, thickness = 0.0, density = 800 }\n".to_string(),
             &["thick.toml:1:", "thickness t = 0"],
@@ -560,6 +565,107 @@ fn a_fold_pattern_runs_with_all_creases_together_at_the_fold_percent() {
         err.contains("bird-base.fold") && err.contains("120"),
         "{err}"
     );
+}
+
+/// A strip of three panels with a valley (edge 8) and a mountain (edge 9) crease.
+const STRIP: &str = r#""file_spec": 1.1,
+    "vertices_coords": [[0,0],[1,0],[2,0],[3,0],[0,1],[1,1],[2,1],[3,1]],
+    "edges_vertices": [[0,1],[1,2],[2,3],[3,7],[7,6],[6,5],[5,4],[4,0],[1,5],[2,6]],
+    "edges_assignment": ["B","B","B","B","B","B","B","B","V","M"],
+    "faces_vertices": [[0,1,5,4],[1,2,6,5],[2,3,7,6]]"#;
+
+/// Measured angle of every crease edge of a result FOLD by its fold id (the input's edge).
+fn measured_by_fold(doc: &serde_json::Value) -> std::collections::BTreeMap<u64, Vec<f64>> {
+    let folds = doc["shellfold:edges_fold"].as_array().unwrap();
+    let angles = doc["file_frames"][0]["edges_foldAngle"].as_array().unwrap();
+    let mut out: std::collections::BTreeMap<u64, Vec<f64>> = Default::default();
+    for (f, a) in folds.iter().zip(angles) {
+        if let Some(f) = f.as_u64() {
+            out.entry(f).or_default().push(a.as_f64().unwrap());
+        }
+    }
+    out
+}
+
+#[test]
+fn a_fold_pattern_with_a_sequence_folds_it_step_by_step() {
+    let dir = temp("sequence");
+    let inputs = dir.join("in");
+    std::fs::create_dir_all(&inputs).unwrap();
+    let f = inputs.join("strip.fold");
+    // Valley to 90°, then the mountain to −90°, then the valley reversed to −45°.
+    std::fs::write(
+        &f,
+        format!(
+            r#"{{{STRIP}, "shellfold:sequence": [
+                {{"edges": [8], "angle": 90, "duration": 0.5}},
+                {{"edges": [9], "duration": 0.5, "percent": 50}},
+                {{"edges": [8, 9], "angles": [-45, -90], "duration": 0.5}}]}}"#
+        ),
+    )
+    .unwrap();
+    let (code, out, err) = run(&["run", f.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("strip.fold: ok"), "{out}");
+    let (doc, _) = common::read_result(&dir.join("strip.fold"));
+    let got = measured_by_fold(&doc);
+    for (fold, want) in [(8, -45.0), (9, -90.0)] {
+        let a = &got[&fold];
+        assert!(!a.is_empty());
+        for v in a {
+            assert!((v - want).abs() < 0.5, "fold {fold}: {v}° for {want}°");
+        }
+    }
+    // Bad sequences name the step and exit 2, writing nothing.
+    let cases = [
+        (
+            r#"[{"edges": [3], "angle": 90}]"#,
+            "shellfold:sequence[0]: edge 3 is not a crease",
+        ),
+        (
+            r#"[{"edges": [8]}, {"edges": [8], "angles": [1, 2]}]"#,
+            "shellfold:sequence[1]: fold-creases has 2 angles for 1 folds",
+        ),
+        (
+            r#"[{"edges": [8], "angle": 200}]"#,
+            "shellfold:sequence[0]: fold 8: angle 200",
+        ),
+        (
+            r#"[{"edges": [8], "turn": 1}]"#,
+            "shellfold:sequence[0]: unknown field `turn`",
+        ),
+        (r#"[]"#, "shellfold:sequence must be a non-empty list"),
+    ];
+    for (k, (seq, needle)) in cases.iter().enumerate() {
+        let bad = inputs.join(format!("bad{k}.fold"));
+        std::fs::write(&bad, format!(r#"{{{STRIP}, "shellfold:sequence": {seq}}}"#)).unwrap();
+        let out_dir = dir.join(format!("out{k}"));
+        let (code, _, err) = run(&[
+            "run",
+            bad.to_str().unwrap(),
+            "--out",
+            out_dir.to_str().unwrap(),
+        ]);
+        assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT, "{seq}: {err}");
+        assert!(
+            err.contains(&format!("bad{k}.fold")) && err.contains(needle),
+            "{seq}: {err}"
+        );
+        assert!(
+            !out_dir.join(format!("bad{k}.fold")).exists(),
+            "{seq}: wrote a result"
+        );
+    }
+    let (code, _, err) = run(&[
+        "run",
+        f.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+        "--fold-percent",
+        "50",
+    ]);
+    assert_eq!(code, shellfold_cli::EXIT_BAD_INPUT);
+    assert!(err.contains("shellfold:sequence"), "{err}");
 }
 
 /// A PNG's width and height, from its header.

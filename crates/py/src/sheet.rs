@@ -17,8 +17,8 @@ use shell_core::script::{
     ContactSpec, Point,
 };
 use shell_core::{
-    AngleParam, CreaseLine, Integrator, ModelOptions, Ramp, SimError, Simulation, SolverParams,
-    StepDiagnostics, Vec3,
+    AngleParam, CreaseAngles, CreaseLine, Integrator, ModelOptions, Ramp, SimError, Simulation,
+    SolverParams, StepDiagnostics, Vec3,
 };
 
 use crate::arrays::{float_rows, index_rows, rows_to_array};
@@ -558,6 +558,38 @@ impl Sheet {
         Ok(())
     }
 
+    /// One step of a folding sequence: ramps the creases of the folds `folds` (fold ids:
+    /// a pattern's FOLD edge indices, or the crease lines cut so far, numbered from 0; see
+    /// `edge_folds`) over `duration` seconds from now to `angles` (one per fold, degrees),
+    /// or all to `angle`, or to `percent` of each one's assigned angle (default 100). The
+    /// other creases keep their ramps. No time passes.
+    #[pyo3(signature = (folds, angles=None, *, angle=None, percent=None, duration=1.0, ramp="linear", tan=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn fold_creases(
+        &mut self,
+        folds: Vec<u32>,
+        angles: Option<Vec<f64>>,
+        angle: Option<f64>,
+        percent: Option<f64>,
+        duration: f64,
+        ramp: &str,
+        tan: bool,
+    ) -> PyResult<()> {
+        let ramp = ramp_of(ramp)?;
+        let target = match (angles, angle, percent) {
+            (None, None, None) => CreaseAngles::Percent(100.0),
+            (Some(a), None, None) => CreaseAngles::Degrees(a),
+            (None, Some(a), None) => CreaseAngles::Degrees(vec![a; folds.len()]),
+            (None, None, Some(p)) => CreaseAngles::Percent(p),
+            _ => return Err(value_error("give one of angles, angle, percent")),
+        };
+        let ids: Vec<fold_mesh::FoldId> = folds.into_iter().map(fold_mesh::FoldId).collect();
+        self.sim
+            .fold_creases(&ids, &target, duration, ramp, param_of(tan))
+            .map_err(|e| sim_error(&e))?;
+        Ok(())
+    }
+
     /// Cuts a crease from `from_` to `to` (points (x, y) in metres, or names such as
     /// "left-mid") and ramps its rest angle to `angle` degrees (+ valley, − mountain) over
     /// `duration` seconds from now. No time passes: `step`, `run` or `settle` advance it.
@@ -789,6 +821,18 @@ impl Sheet {
             })
             .collect();
         py.import("numpy")?.call_method1("array", (kinds, "U10"))
+    }
+
+    /// The fold id of every edge (E,) int64: the fold a crease belongs to (what
+    /// `fold_creases` names), −1 for boundary and plain edges.
+    #[getter]
+    fn edge_folds<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let m = self.sim.mesh();
+        let ids: Vec<i64> = m
+            .edges()
+            .map(|e| m.edge_kind(e).crease().map_or(-1, |c| i64::from(c.fold.0)))
+            .collect();
+        PyArray1::from_vec(py, ids)
     }
 
     /// Which vertices are pinned (N,) bool: a copy.

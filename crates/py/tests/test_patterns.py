@@ -46,6 +46,25 @@ def test_fold_pattern_folds_every_crease_to_its_percentage(tmp_path: Path) -> No
     np.testing.assert_allclose(angles, 90.0, atol=0.1)
 
 
+def test_fold_creases_folds_a_sequence_by_fold_id() -> None:
+    sheet = Sheet.rectangle(0.1, 0.1, "kami", 0.01, integrator="quasi-static", dt=0.1)
+    sheet.pin(region=((0.0, 0.0), (0.1, 0.02)))
+    sheet.fold("left-mid", "right-mid", 90.0, duration=0.5)
+    sheet.run(0.5)
+    folds = sheet.edge_folds
+    assert set(folds[folds >= 0].tolist()) == {0}
+    # Fold 0 reverses to a mountain.
+    sheet.fold_creases([0], angle=-60.0, duration=0.5)
+    sheet.run(0.5)
+    assert sheet.settle(3.0)
+    angles = sheet.edge_angles()[folds == 0]
+    np.testing.assert_allclose(angles, -60.0, atol=0.5)
+    with pytest.raises(ValueError, match="fold 4 has no crease"):
+        sheet.fold_creases([4], angle=10.0)
+    with pytest.raises(ValueError, match="one of angles, angle, percent"):
+        sheet.fold_creases([0], [10.0], angle=10.0)
+
+
 def test_bad_patterns_raise_value_errors_naming_the_place(tmp_path: Path) -> None:
     bad = tmp_path / "bad.svg"
     bad.write_text(ONE_VALLEY.replace('stroke="blue"', 'stroke="orange"'))

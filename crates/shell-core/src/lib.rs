@@ -54,7 +54,7 @@ pub use integrate::{
     StepError, SubstepFailure, Workspace,
 };
 pub use schedule::{AngleRamp, Ramp, Schedule};
-pub use simulation::{CreaseLine, SimError, Simulation, SurgeryError};
+pub use simulation::{CreaseAngles, CreaseLine, SimError, Simulation, SurgeryError};
 pub use state::State;
 
 /// A 3D vector (world positions, forces), in SI units.

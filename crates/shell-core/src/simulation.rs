@@ -19,6 +19,16 @@ use crate::{
     SolverParams, State, StepDiagnostics, StepError, Vec3, Workspace,
 };
 
+/// The angles of a [`Simulation::fold_creases`] step.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CreaseAngles {
+    /// A percentage (0–100) of each crease's assigned angle (its FOLD `edges_foldAngle`,
+    /// or the angle it was cut with).
+    Percent(f64),
+    /// One angle per fold, in degrees (valley positive).
+    Degrees(Vec<f64>),
+}
+
 /// One crease of a fold: a straight line on the flat sheet and its target angle.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct CreaseLine {
@@ -326,7 +336,111 @@ impl Simulation {
                 targets.push((i, h.edge, deg.to_radians()));
             }
         }
-        for &(i, e, to) in &targets {
+        self.ramp_hinges(&targets, now, duration, ramp, param)?;
+        Ok(targets.len())
+    }
+
+    /// Folds the creases of the folds `folds` (a FOLD pattern's edge indices, or the ids
+    /// [`Simulation::fold`] returned) to `angles`, together, over `duration` seconds starting
+    /// now: one step of a folding sequence. A crease may fold, unfold (0) or change sign
+    /// in a later call; creases not named keep their ramps. Returns how many crease edges
+    /// were scheduled.
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] naming the fold: a fold with no crease edge in the sheet, a
+    /// repeated fold, an angle outside [−180°, 180°] (or at ±180° in the tan form), a
+    /// percentage outside [0, 100], as many angles as folds not given, or a bad duration.
+    /// Nothing is scheduled then.
+    pub fn fold_creases(
+        &mut self,
+        folds: &[FoldId],
+        angles: &CreaseAngles,
+        duration: f64,
+        ramp: Ramp,
+        param: AngleParam,
+    ) -> Result<usize, SimError> {
+        if !(duration >= 0.0 && duration.is_finite()) {
+            return Err(SimError::Invalid(format!(
+                "fold duration {duration} s must be finite and ≥ 0"
+            )));
+        }
+        let target = |k: usize, assigned: f64| -> Result<f64, SimError> {
+            let deg = match angles {
+                CreaseAngles::Percent(p) => {
+                    if !(p.is_finite() && (0.0..=100.0).contains(p)) {
+                        return Err(SimError::Invalid(format!(
+                            "fold percent {p} is outside [0, 100]"
+                        )));
+                    }
+                    assigned * p / 100.0
+                }
+                CreaseAngles::Degrees(a) => {
+                    if a.len() != folds.len() {
+                        return Err(SimError::Invalid(format!(
+                            "{} angles for {} folds: give one per fold",
+                            a.len(),
+                            folds.len()
+                        )));
+                    }
+                    a[k]
+                }
+            };
+            if !(deg.is_finite() && deg.abs() <= 180.0) {
+                return Err(SimError::Invalid(format!(
+                    "fold {}: angle {deg}° is outside [−180, 180]",
+                    folds[k].0
+                )));
+            }
+            if param == AngleParam::Tan && deg.abs() >= 180.0 {
+                return Err(SimError::Invalid(format!(
+                    "fold {}: the 2 tan(θ/2) form cannot fold to ±180°",
+                    folds[k].0
+                )));
+            }
+            Ok(deg)
+        };
+        let index: HashMap<FoldId, usize> =
+            folds.iter().enumerate().map(|(k, &f)| (f, k)).collect();
+        if index.len() < folds.len() {
+            let mut seen = std::collections::HashSet::new();
+            let twice = folds.iter().find(|f| !seen.insert(**f)).expect("a repeat");
+            return Err(SimError::Invalid(format!(
+                "fold {} is named twice",
+                twice.0
+            )));
+        }
+        let mut targets = Vec::new();
+        let mut found = vec![false; folds.len()];
+        for (i, h) in self.model.hinges().iter().enumerate() {
+            let Some(c) = h.kind.crease() else { continue };
+            let Some(&k) = index.get(&c.fold) else {
+                continue;
+            };
+            found[k] = true;
+            targets.push((i, h.edge, target(k, c.angle_deg)?.to_radians()));
+        }
+        if let Some(k) = found.iter().position(|f| !f) {
+            return Err(SimError::Invalid(format!(
+                "fold {} has no crease in the sheet",
+                folds[k].0
+            )));
+        }
+        let now = self.state.t;
+        self.ramp_hinges(&targets, now, duration, ramp, param)?;
+        Ok(targets.len())
+    }
+
+    /// Ramps each hinge `(i, edge, to)` of `targets` from its current rest angle to `to`
+    /// (radians) over `duration` from `now`.
+    fn ramp_hinges(
+        &mut self,
+        targets: &[(usize, EdgeId, f64)],
+        now: f64,
+        duration: f64,
+        ramp: Ramp,
+        param: AngleParam,
+    ) -> Result<(), SimError> {
+        for &(i, e, to) in targets {
             self.ramps.push(EdgeRamp {
                 edge: e,
                 from: self.model.rest_angles()[i],
@@ -338,7 +452,7 @@ impl Simulation {
             self.model.set_angle_param(i, param)?;
         }
         self.rebuild_schedule()?;
-        Ok(targets.len())
+        Ok(())
     }
 
     /// Cuts one crease and carries everything across; returns the chain of edges.

@@ -100,6 +100,7 @@ fn planned_time(steps: &[Step]) -> f64 {
         .map(|s| match s {
             Step::Fold(f) => f.duration,
             Step::FoldAll(f) => f.duration,
+            Step::FoldCreases(f) => f.duration,
             Step::Settle(s) => s.duration,
             Step::Pin(_) | Step::Unpin(_) => 0.0,
         })
@@ -110,6 +111,7 @@ fn op_name(s: &Step) -> &'static str {
     match s {
         Step::Fold(_) => "fold",
         Step::FoldAll(_) => "fold-all",
+        Step::FoldCreases(_) => "fold-creases",
         Step::Pin(_) => "pin",
         Step::Unpin(_) => "unpin",
         Step::Settle(_) => "settle",

@@ -116,6 +116,17 @@ class Sheet:
         ramp: str = "linear",
         tan: bool = False,
     ) -> None: ...
+    def fold_creases(
+        self,
+        folds: Sequence[int],
+        angles: Optional[Sequence[float]] = None,
+        *,
+        angle: Optional[float] = None,
+        percent: Optional[float] = None,
+        duration: float = 1.0,
+        ramp: str = "linear",
+        tan: bool = False,
+    ) -> None: ...
     def fold(
         self,
         from_: _Point,
@@ -167,6 +178,8 @@ class Sheet:
     def edges(self) -> npt.NDArray[np.int64]: ...
     @property
     def edge_kinds(self) -> npt.NDArray[np.str_]: ...
+    @property
+    def edge_folds(self) -> npt.NDArray[np.int64]: ...
     @property
     def pinned(self) -> npt.NDArray[np.bool_]: ...
     def edge_angles(self) -> npt.NDArray[np.float64]: ...

@@ -3,7 +3,7 @@
 
 use std::ops::ControlFlow;
 
-use fold_mesh::{Mesh, Resolution};
+use fold_mesh::{FoldId, Mesh, Resolution};
 
 use super::parse::{fold_creases, material, resolve};
 use super::types::{FoldStep, MeshSpec, PinSpec, Script, Step};
@@ -92,6 +92,13 @@ pub fn apply(
             }
             Step::FoldAll(f) => {
                 sim.fold_pattern(f.percent / 100.0, f.duration, f.ramp, param_of(f.tan))
+                    .map_err(fail)?;
+                run_for(sim, dt, f.duration, false, &mut event).map_err(fail)?;
+            }
+            Step::FoldCreases(f) => {
+                let angles = f.crease_angles().map_err(SimError::Invalid).map_err(fail)?;
+                let folds: Vec<FoldId> = f.folds.iter().map(|&i| FoldId(i)).collect();
+                sim.fold_creases(&folds, &angles, f.duration, f.ramp, param_of(f.tan))
                     .map_err(fail)?;
                 run_for(sim, dt, f.duration, false, &mut event).map_err(fail)?;
             }

@@ -16,7 +16,7 @@ pub use input::{is_pattern, load_input, pattern_document, Input};
 pub use parse::{parse_script, resolve, ScriptError};
 pub use pattern::{pattern_script, pattern_sheet, PatternRun};
 pub use types::{
-    default_edge_length, ContactSpec, CreaseSpec, FoldAllStep, FoldStep, MaterialSpec, MeshSpec,
-    PaperSpec, PinSpec, Point, RegionSpec, Script, SegmentSpec, SettleStep, SolverSpec, Step,
-    ViewTable, DEFAULT_DT,
+    default_edge_length, ContactSpec, CreaseSpec, FoldAllStep, FoldCreasesStep, FoldStep,
+    MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RegionSpec, Script, SegmentSpec, SettleStep,
+    SolverSpec, Step, ViewTable, DEFAULT_DT,
 };

@@ -253,6 +253,7 @@ fn check_step(st: &Step, w: f64, h: f64) -> Result<(), String> {
                 return Err(format!("fold-all duration {} s must be ≥ 0", f.duration));
             }
         }
+        Step::FoldCreases(f) => f.check()?,
         Step::Settle(s) => {
             if !(s.duration.is_finite() && s.duration > 0.0) {
                 return Err(format!("settle duration {} s must be positive", s.duration));

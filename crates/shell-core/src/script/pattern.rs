@@ -7,8 +7,8 @@ use serde_json::Value;
 
 use super::apply::simulation_of;
 use super::types::{
-    ContactSpec, FoldAllStep, MaterialSpec, MeshSpec, PaperSpec, Script, SettleStep, SolverSpec,
-    Step,
+    ContactSpec, FoldAllStep, FoldCreasesStep, MaterialSpec, MeshSpec, PaperSpec, Script,
+    SettleStep, SolverSpec, Step,
 };
 use super::ScriptError;
 use crate::{Integrator, Ramp, Simulation};
@@ -145,6 +145,15 @@ pub fn pattern_script(
         .params(&integrator)
         .map_err(|m| err(format!("contact: {m}")))?;
     let mesh = pattern_sheet(doc, file, run.size)?;
+    let folding = match sequence(doc, &mesh, run).map_err(err)? {
+        Some(seq) => seq.into_iter().map(Step::FoldCreases).collect(),
+        None => vec![Step::FoldAll(FoldAllStep {
+            percent: run.percent,
+            duration: run.duration,
+            ramp: Ramp::Linear,
+            tan: false,
+        })],
+    };
     let (lo, hi) = mesh.uv_bounds();
     let script = Script {
         paper: PaperSpec {
@@ -156,20 +165,65 @@ pub fn pattern_script(
         },
         solver: run.solver.clone(),
         contact: run.contact.clone(),
-        steps: vec![
-            Step::FoldAll(FoldAllStep {
-                percent: run.percent,
-                duration: run.duration,
-                ramp: Ramp::Linear,
-                tan: false,
-            }),
-            Step::Settle(SettleStep {
+        steps: folding
+            .into_iter()
+            .chain([Step::Settle(SettleStep {
                 duration: run.settle,
                 until_rest: true,
-            }),
-        ],
+            })])
+            .collect(),
         view: Default::default(),
     };
     let sim = simulation_of(mesh, &script).map_err(|e| err(e.to_string()))?;
     Ok((script, sim))
+}
+
+/// The key of a FOLD pattern's folding sequence.
+pub const SEQUENCE_KEY: &str = "shellfold:sequence";
+
+/// The folding sequence of a FOLD document, if it has one: `shellfold:sequence`, a list of
+/// `fold-creases` steps naming FOLD edge indices (`edges`), each step's duration defaulting
+/// to the run's fold duration. Every edge named must be a crease (M, V, F or U) of `mesh`.
+///
+/// # Errors
+/// A message naming the step (`shellfold:sequence[k]`) and what is wrong with it; a fold
+/// percent other than 100 (it applies to folding all creases at once, not to a sequence).
+fn sequence(
+    doc: &Value,
+    mesh: &Mesh,
+    run: &PatternRun,
+) -> Result<Option<Vec<FoldCreasesStep>>, String> {
+    let Some(seq) = doc.get(SEQUENCE_KEY) else {
+        return Ok(None);
+    };
+    let Some(items) = seq.as_array().filter(|a| !a.is_empty()) else {
+        return Err(format!("{SEQUENCE_KEY} must be a non-empty list of steps"));
+    };
+    if run.percent != 100.0 {
+        return Err(format!(
+            "fold percent {} applies to folding every crease at once; this pattern has a {SEQUENCE_KEY}",
+            run.percent
+        ));
+    }
+    let creases: std::collections::BTreeSet<u32> = mesh
+        .edges()
+        .filter_map(|e| mesh.edge_kind(e).crease().map(|c| c.fold.0))
+        .collect();
+    let mut out = Vec::new();
+    for (k, item) in items.iter().enumerate() {
+        let at = |m: String| format!("{SEQUENCE_KEY}[{k}]: {m}");
+        let mut item = item.clone();
+        if let Some(obj) = item.as_object_mut() {
+            obj.entry("duration").or_insert(Value::from(run.duration));
+        }
+        let step: FoldCreasesStep = serde_json::from_value(item).map_err(|e| at(e.to_string()))?;
+        step.check().map_err(at)?;
+        if let Some(e) = step.folds.iter().find(|e| !creases.contains(e)) {
+            return Err(at(format!(
+                "edge {e} is not a crease (M, V, F or U) of the pattern"
+            )));
+        }
+        out.push(step);
+    }
+    Ok(Some(out))
 }

@@ -238,6 +238,104 @@ pub enum Step {
     Settle(SettleStep),
     /// Fold every crease already in the sheet to a percentage of its assigned angle.
     FoldAll(FoldAllStep),
+    /// Fold chosen creases (by fold id) to chosen angles: one step of a folding sequence.
+    FoldCreases(FoldCreasesStep),
+}
+
+/// `op = "fold-creases"`: the creases of the folds named ramp together to their angles (a
+/// step of a folding sequence; a FOLD pattern's `shellfold:sequence` is a list of these).
+/// Folds are named by id: a FOLD pattern's edge index, or, for creases cut by `fold` steps,
+/// the crease lines' order of cutting from 0 (the first `fold` step's first line is 0).
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FoldCreasesStep {
+    /// The folds (`edges` in a FOLD file's sequence).
+    #[serde(alias = "edges")]
+    pub folds: Vec<u32>,
+    /// One angle for every fold named (degrees, + valley, − mountain).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle: Option<f64>,
+    /// One angle per fold (degrees).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angles: Option<Vec<f64>>,
+    /// A percentage of each crease's assigned angle, 0–100. Default 100 when neither
+    /// `angle` nor `angles` is given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub percent: Option<f64>,
+    /// Seconds over which the rest angles ramp. Default 1.
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// "linear" (default) or "smoothstep".
+    #[serde(default)]
+    pub ramp: Ramp,
+    /// Use 2 tan(θ/2) (stiffer near 180°; no ±180° targets).
+    #[serde(default)]
+    pub tan: bool,
+}
+
+impl FoldCreasesStep {
+    /// The step's angles, checked: at most one of `angle`, `angles`, `percent`, with one
+    /// angle per fold, each in [−180°, 180°], and a percentage in [0, 100].
+    ///
+    /// # Errors
+    /// A message naming the bad key.
+    pub fn crease_angles(&self) -> Result<crate::CreaseAngles, String> {
+        use crate::CreaseAngles;
+        let n = self.folds.len();
+        let angles = match (self.angle, &self.angles, self.percent) {
+            (None, None, None) => CreaseAngles::Percent(100.0),
+            (None, None, Some(p)) => {
+                if !(p.is_finite() && (0.0..=100.0).contains(&p)) {
+                    return Err(format!("fold-creases percent {p} is outside [0, 100]"));
+                }
+                CreaseAngles::Percent(p)
+            }
+            (Some(a), None, None) => CreaseAngles::Degrees(vec![a; n]),
+            (None, Some(a), None) if a.len() == n => CreaseAngles::Degrees(a.clone()),
+            (None, Some(a), None) => {
+                return Err(format!(
+                    "fold-creases has {} angles for {n} folds: give one per fold",
+                    a.len()
+                ))
+            }
+            _ => return Err("fold-creases takes one of angle, angles, percent".into()),
+        };
+        if let CreaseAngles::Degrees(a) = &angles {
+            for (f, a) in self.folds.iter().zip(a) {
+                if !(a.is_finite() && a.abs() <= 180.0) {
+                    return Err(format!("fold {f}: angle {a}° is outside [−180, 180]"));
+                }
+                if self.tan && a.abs() >= 180.0 {
+                    return Err(format!(
+                        "fold {f}: angle {a}° with tan = true: 2 tan(θ/2) is infinite at ±180°"
+                    ));
+                }
+            }
+        }
+        Ok(angles)
+    }
+
+    /// Checks the whole step: folds named once each, angles, duration.
+    ///
+    /// # Errors
+    /// A message naming the bad key.
+    pub fn check(&self) -> Result<(), String> {
+        if self.folds.is_empty() {
+            return Err("fold-creases names no folds".into());
+        }
+        let mut seen = std::collections::BTreeSet::new();
+        if let Some(f) = self.folds.iter().find(|f| !seen.insert(**f)) {
+            return Err(format!("fold-creases names fold {f} twice"));
+        }
+        self.crease_angles()?;
+        if !(self.duration.is_finite() && self.duration >= 0.0) {
+            return Err(format!(
+                "fold-creases duration {} s must be ≥ 0",
+                self.duration
+            ));
+        }
+        Ok(())
+    }
 }
 
 /// `op = "fold-all"`: every crease of the sheet (cut by earlier folds, or imported from a

@@ -788,18 +788,31 @@ fn penalty_law_is_a_spring_of_the_barriers_stiffness_at_rest() {
     let r = b.range;
     // b″(ĝ/2) = κ (4 + 2 ln 2 + 1), from b″(g) = −κ (2 ln(g/ĝ) + 4 (g − ĝ)/g − (g − ĝ)²/g²).
     let expected = b.stiffness * (5.0 + 2.0 * 2f64.ln());
-    assert!((p.stiffness - expected).abs() <= 1e-12 * expected, "{} vs {expected}", p.stiffness);
+    assert!(
+        (p.stiffness - expected).abs() <= 1e-12 * expected,
+        "{} vs {expected}",
+        p.stiffness
+    );
     assert_eq!((p.range(), p.thickness()), (b.range, b.thickness));
     for i in -100..100 {
         let g = r * i as f64 / 100.0 + 1e-3 * r;
         let (v, d1, d2) = p.scalar(g);
         let u = r - g;
-        assert!((v - 0.5 * p.stiffness * u * u).abs() <= 1e-14 * v.abs().max(1e-300), "p({g:e})");
+        assert!(
+            (v - 0.5 * p.stiffness * u * u).abs() <= 1e-14 * v.abs().max(1e-300),
+            "p({g:e})"
+        );
         let h = 1e-6 * r;
         let fd1 = (p.scalar(g + h).0 - p.scalar(g - h).0) / (2.0 * h);
         let fd2 = (p.scalar(g + h).1 - p.scalar(g - h).1) / (2.0 * h);
-        assert!((d1 - fd1).abs() <= 1e-6 * d1.abs(), "p'({g:e}) {d1:e} vs {fd1:e}");
-        assert!((d2 - fd2).abs() <= 1e-6 * d2.abs(), "p''({g:e}) {d2:e} vs {fd2:e}");
+        assert!(
+            (d1 - fd1).abs() <= 1e-6 * d1.abs(),
+            "p'({g:e}) {d1:e} vs {fd1:e}"
+        );
+        assert!(
+            (d2 - fd2).abs() <= 1e-6 * d2.abs(),
+            "p''({g:e}) {d2:e} vs {fd2:e}"
+        );
         assert!(v.is_finite());
     }
     for g in [r, 2.0 * r, 1.0] {

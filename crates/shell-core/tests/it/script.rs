@@ -74,6 +74,34 @@ fn a_script_folds_a_sheet_in_half() {
     }
 }
 
+/// A `fold-creases` step reverses the script's first fold (fold id 0) to a mountain.
+#[test]
+fn a_fold_creases_step_refolds_a_scripts_crease_by_its_fold_id() {
+    let text = HALF.replace(
+        "[[step]]\nop = \"settle\"",
+        "[[step]]\nop = \"fold-creases\"\nfolds = [0]\nangle = -120\nduration = 1.0\n\n[[step]]\nop = \"settle\"",
+    );
+    assert!(text.contains("fold-creases"));
+    let script = parse_script(&text, "refold.toml").unwrap();
+    let mut sim = build(&script).unwrap();
+    apply(
+        &script,
+        &mut sim,
+        |_, _| std::ops::ControlFlow::Continue(()),
+    )
+    .unwrap();
+    let angles = sim.model().angles(&sim.state().x);
+    let mut n = 0;
+    for (i, h) in sim.model().hinges().iter().enumerate() {
+        if h.kind.is_crease() {
+            let a = angles[i].to_degrees();
+            assert!((a + 120.0).abs() < 1.0, "crease at {a}°");
+            n += 1;
+        }
+    }
+    assert!(n > 0);
+}
+
 #[test]
 fn the_same_script_in_json_parses_alike() {
     let toml_script = parse_script(HALF, "half.toml").unwrap();

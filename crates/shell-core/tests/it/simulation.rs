@@ -1,10 +1,11 @@
 //! The folding engine: surgery is energy-neutral, folds reach their targets, state follows.
 
+use fold_mesh::FoldId;
 use fold_mesh::{Mesh, Resolution};
 use shell_core::Eval;
 use shell_core::{
-    energy::AngleParam, CreaseLine, GradientSink, Integrator, Material, ModelOptions, Ramp,
-    SimError, Simulation, SolverParams, SurgeryError,
+    energy::AngleParam, CreaseAngles, CreaseLine, GradientSink, Integrator, Material, ModelOptions,
+    Ramp, SimError, Simulation, SolverParams, SurgeryError,
 };
 
 fn sim(integrator: Integrator) -> Simulation {
@@ -274,6 +275,151 @@ fn folds_reach_their_target_through_the_engine() {
     assert!(!creases.is_empty());
     for a in &creases {
         assert!((a + 90.0).abs() < 0.5, "crease at {a}°");
+    }
+}
+
+/// Crease angles by fold, in degrees: (fold id, mean measured angle, rest angle).
+fn fold_angles(s: &Simulation) -> Vec<(u32, f64, f64)> {
+    let angles = s.model().angles(&s.state().x);
+    let mut by_fold: std::collections::BTreeMap<u32, (f64, f64, usize)> = Default::default();
+    for (i, h) in s.model().hinges().iter().enumerate() {
+        if let Some(c) = h.kind.crease() {
+            let e = by_fold.entry(c.fold.0).or_default();
+            e.0 += angles[i].to_degrees();
+            e.1 += s.model().rest_angles()[i].to_degrees();
+            e.2 += 1;
+        }
+    }
+    by_fold
+        .into_iter()
+        .map(|(f, (a, r, n))| (f, a / n as f64, r / n as f64))
+        .collect()
+}
+
+/// A folding sequence on the flat sheet: two parallel creases fold to 90°, then the first
+/// reverses to −90° while the second holds, then the second unfolds. Each stage ends with
+/// the named creases at their new angles and the others where they were.
+#[test]
+fn a_folding_sequence_folds_reverses_and_unfolds_creases_by_fold_id() {
+    let mut s = sim(Integrator::QuasiStatic);
+    s.pin_where(|p| p[1] < 0.02);
+    let ids = s
+        .fold(
+            &[
+                CreaseLine {
+                    from: [0.0, 0.035],
+                    to: [0.1, 0.035],
+                    angle_deg: 90.0,
+                },
+                CreaseLine {
+                    from: [0.0, 0.07],
+                    to: [0.1, 0.07],
+                    angle_deg: 90.0,
+                },
+            ],
+            0.5,
+            Ramp::Smoothstep,
+            AngleParam::Theta,
+        )
+        .unwrap();
+    assert_eq!(ids, vec![FoldId(0), FoldId(1)]);
+    let stage = |s: &mut Simulation, expect: [f64; 2], what: &str| {
+        let rep = s.settle(0.1, 6.0, |_, _| {}).unwrap();
+        assert!(rep.settled, "{what}: not settled");
+        let got = fold_angles(s);
+        assert_eq!(got.len(), 2, "{what}: {got:?}");
+        for (k, &(f, a, r)) in got.iter().enumerate() {
+            assert!(
+                (r - expect[k]).abs() < 1e-9,
+                "{what}: fold {f} rests at {r}°"
+            );
+            assert!(
+                (a - expect[k]).abs() < 0.5,
+                "{what}: fold {f} at {a}°, target {}°",
+                expect[k]
+            );
+        }
+    };
+    stage(&mut s, [90.0, 90.0], "folded");
+    let n = s
+        .fold_creases(
+            &[FoldId(0)],
+            &CreaseAngles::Degrees(vec![-90.0]),
+            0.5,
+            Ramp::Smoothstep,
+            AngleParam::Theta,
+        )
+        .unwrap();
+    assert!(n > 0);
+    stage(&mut s, [-90.0, 90.0], "first reversed");
+    s.fold_creases(
+        &[FoldId(1)],
+        &CreaseAngles::Percent(0.0),
+        0.5,
+        Ramp::Smoothstep,
+        AngleParam::Theta,
+    )
+    .unwrap();
+    stage(&mut s, [-90.0, 0.0], "second unfolded");
+    // Percentages are of the angle each crease was cut with.
+    s.fold_creases(
+        &[FoldId(0), FoldId(1)],
+        &CreaseAngles::Percent(50.0),
+        0.5,
+        Ramp::Smoothstep,
+        AngleParam::Theta,
+    )
+    .unwrap();
+    stage(&mut s, [45.0, 45.0], "both at half");
+}
+
+#[test]
+fn bad_folding_sequence_steps_are_errors_that_schedule_nothing() {
+    let mut s = sim(Integrator::BackwardEuler);
+    s.fold(
+        &[CreaseLine {
+            from: [0.0, 0.05],
+            to: [0.1, 0.05],
+            angle_deg: 90.0,
+        }],
+        0.5,
+        Ramp::Linear,
+        AngleParam::Theta,
+    )
+    .unwrap();
+    let before = s.schedule().clone();
+    let cases: Vec<(Vec<FoldId>, CreaseAngles, &str)> = vec![
+        (
+            vec![FoldId(3)],
+            CreaseAngles::Percent(100.0),
+            "fold 3 has no crease",
+        ),
+        (
+            vec![FoldId(0), FoldId(0)],
+            CreaseAngles::Percent(100.0),
+            "fold 0 is named twice",
+        ),
+        (
+            vec![FoldId(0)],
+            CreaseAngles::Degrees(vec![190.0]),
+            "fold 0: angle 190",
+        ),
+        (
+            vec![FoldId(0)],
+            CreaseAngles::Degrees(vec![10.0, 20.0]),
+            "2 angles for 1 folds",
+        ),
+        (vec![FoldId(0)], CreaseAngles::Percent(120.0), "percent 120"),
+    ];
+    for (folds, angles, needle) in cases {
+        let e = s
+            .fold_creases(&folds, &angles, 1.0, Ramp::Linear, AngleParam::Theta)
+            .unwrap_err();
+        assert!(
+            matches!(e, SimError::Invalid(_)) && e.to_string().contains(needle),
+            "{e}"
+        );
+        assert_eq!(s.schedule(), &before, "{needle}: the schedule changed");
     }
 }
 
