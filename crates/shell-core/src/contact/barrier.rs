@@ -15,12 +15,14 @@
 //! mollified energy is C¹ across them.
 //!
 //! Derivatives: by the chain rule over `d = √s` on the squared distance `s` and its exact
-//! derivatives ([`super::distance`]),
+//! derivatives ([`super::closed_form`], checked against the dual numbers of
+//! [`super::distance`]),
 //! `∇d = ∇s / 2d`, `∇²d = ∇²s / 2d − ∇d ∇dᵀ / d`, `∇E = b′ ∇d`, `∇²E = b″ ∇d ∇dᵀ + b′ ∇²d`.
 
 use nalgebra::SymmetricEigen;
 
-use super::distance::{edge_cross_squared_derivatives, squared_distance_derivatives, DistanceType};
+use super::closed_form::{edge_cross_squared_derivatives, squared_distance_derivatives};
+use super::distance::DistanceType;
 use crate::energy::{Mat12, Vec12};
 use crate::Vec3;
 

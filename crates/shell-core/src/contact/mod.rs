@@ -26,6 +26,7 @@
 pub mod barrier;
 pub mod broad;
 pub mod ccd;
+pub mod closed_form;
 pub mod distance;
 pub mod friction;
 mod params;

@@ -776,6 +776,43 @@ fn barrier_scalar_derivatives_decay_and_blow_up() {
     eprintln!("barrier scalar: worst relative error b' {worst1:.2e}, b'' {worst2:.2e}");
 }
 
+/// The closed-form derivatives of `contact::closed_form` against the dual-number ones of
+/// `contact::distance` (an independent derivation: the chain rule written out against
+/// automatic differentiation), in every region, and the mollifier's `|a × b|²`.
+#[test]
+fn closed_form_distance_derivatives_match_dual_numbers() {
+    use shell_core::contact::closed_form;
+    let mut r = rng(603);
+    let mut worst: f64 = 0.0;
+    let mut regions = std::collections::BTreeSet::new();
+    for k in 0..4000 {
+        let x: Quad = std::array::from_fn(|_| rand_vec(&mut r, 1e-2));
+        let shape = if k % 2 == 0 {
+            PairShape::PointTriangle
+        } else {
+            PairShape::EdgeEdge
+        };
+        let ty = classify(shape, &x);
+        regions.insert(format!("{shape:?} {ty:?}"));
+        let (s0, g0, h0) = distance::squared_distance_derivatives(ty, &x);
+        let (s1, g1, h1) = closed_form::squared_distance_derivatives(ty, &x);
+        let e = ((s0 - s1).abs() / s0)
+            .max((g0 - g1).norm() / g0.norm())
+            .max((h0 - h1).norm() / h0.norm());
+        worst = worst.max(e);
+        assert!(e < 1e-9, "case {k} {ty:?}: relative difference {e:.2e}");
+        let (w0, gw0, hw0) = distance::edge_cross_squared_derivatives(&x);
+        let (w1, gw1, hw1) = closed_form::edge_cross_squared_derivatives(&x);
+        let e = ((w0 - w1).abs() / w0)
+            .max((gw0 - gw1).norm() / gw0.norm())
+            .max((hw0 - hw1).norm() / hw0.norm());
+        assert!(e < 1e-9, "case {k}: |a × b|² relative difference {e:.2e}");
+    }
+    // All 7 point–triangle and 9 edge–edge regions.
+    assert_eq!(regions.len(), 16, "regions seen: {regions:?}");
+    eprintln!("closed-form derivatives: worst relative difference {worst:.2e}");
+}
+
 /// The penalty baseline: `½ k (ĝ − g)²` inside the range (derivatives by central
 /// differences), zero beyond, finite through zero and negative gaps (nothing stops a
 /// crossing), with `k` the barrier's curvature at half its range.
