@@ -5,6 +5,7 @@ pub mod crease;
 pub mod gravity;
 pub mod hinge;
 pub mod membrane;
+pub mod midedge;
 
 pub use crease::{CreaseModel, DEFAULT_CREASE_LENGTH_SCALE};
 pub use gravity::{gravity_energy, lumped_masses, point_force_energy};

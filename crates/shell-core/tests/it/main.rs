@@ -12,6 +12,7 @@ mod fd_elements;
 mod invariance;
 mod known_values;
 mod material;
+mod midedge;
 mod model_api;
 mod projected;
 mod reference;

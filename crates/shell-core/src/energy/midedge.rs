@@ -1,0 +1,220 @@
+//! Mid-edge bending: the plate's bending energy on a discrete second fundamental form
+//! (the "average" mid-edge formulation of Weischedel 2012 and of libshell, with the
+//! St. Venant–Kirchhoff plate energy of Chen et al. 2018, "Physical validation of
+//! simulators in computer graphics").
+//!
+//! A face `(q₀, q₁, q₂)` bends with the normals at its edges' midpoints. The edge opposite
+//! `qᵢ` has the normal `mᵢ = n + nᵢ`, the sum of the face's normal and its neighbour's across
+//! that edge (both `(b − a) × (c − a)`, twice the area long, so larger faces weigh more); an
+//! edge with no neighbour, or a crease edge, takes the face's own normal (`nᵢ = 0`: a crease
+//! bends through its own spring, not through the faces beside it). With
+//! `wᵢ = q_{i+1} + q_{i+2} − 2qᵢ` (twice the vector from `qᵢ` to the edge's midpoint) and
+//! `Iᵢ = wᵢ · mᵢ / |mᵢ|` (the face's own normal drops out, as `wᵢ` lies in the face), the
+//! second fundamental form in the face's barycentric basis `(q₁ − q₀, q₂ − q₀)` is
+//!
+//! `II = [[I₀ + I₁, I₀], [I₀, I₀ + I₂]]`,
+//!
+//! and the face's energy is the St. Venant–Kirchhoff plate energy of its change from the
+//! rest form `ĪI`:
+//!
+//! `E = (t³/12) Ā [α/2 tr(M)² + β tr(M²)]`, `M = ā⁻¹ (II − ĪI)`,
+//!
+//! with `ā` the rest first fundamental form (`āⱼₖ = ēⱼ · ēₖ` of the rest edges `ē₁ = q̄₁ − q̄₀`,
+//! `ē₂ = q̄₂ − q̄₀`), `Ā = ½√det ā` the rest area, and the plane-stress Lamé constants
+//! `α = Eν/(1 − ν²)`, `β = E/(2(1 + ν))`. For a uniform curvature `κ` along a unit direction
+//! the density is `(t³/12)(α/2 + β) κ² = (D/2) κ²`, `D = E t³/(12(1 − ν²))`: the plate, with
+//! the material's own Poisson ratio (unlike the hinge, whose energy on near-equilateral
+//! meshes has a bending Poisson ratio of 1/3 whatever the material's).
+//!
+//! Derivatives: exact, by second-order dual numbers over the element's 18 coordinates
+//! (`q₀, q₁, q₂` and the three opposite vertices; a missing one has no coordinates that
+//! matter).
+
+use nalgebra::{Matrix2, SMatrix, SVector};
+use num_dual::{hessian, Dual2SVec64, DualNum};
+
+use crate::Vec3;
+
+/// An element's gradient (18: the face's three vertices, then the three opposite ones).
+pub type Vec18 = SVector<f64, 18>;
+/// An element's Hessian.
+pub type Mat18 = SMatrix<f64, 18, 18>;
+
+/// Rest data of one face for mid-edge bending.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct MidedgeRest {
+    /// `ā⁻¹`.
+    pub abar_inv: Matrix2<f64>,
+    /// `Ā`, the rest area (m²).
+    pub area: f64,
+    /// The rest second fundamental form `ĪI` (zero for flat paper).
+    pub b_bar: Matrix2<f64>,
+}
+
+impl MidedgeRest {
+    /// The rest data of the flat (or any) triangle `q̄`, with rest form `b_bar`; `None` for
+    /// a degenerate triangle.
+    pub fn new(q: [Vec3; 3], b_bar: Matrix2<f64>) -> Option<MidedgeRest> {
+        let (e1, e2) = (q[1] - q[0], q[2] - q[0]);
+        let abar = Matrix2::new(e1.dot(&e1), e1.dot(&e2), e1.dot(&e2), e2.dot(&e2));
+        let det = abar.determinant();
+        if !(det > 0.0 && det.is_finite()) {
+            return None;
+        }
+        Some(MidedgeRest {
+            abar_inv: abar.try_inverse()?,
+            area: 0.5 * det.sqrt(),
+            b_bar,
+        })
+    }
+}
+
+/// The plate constants of the energy: `t³/12`, `α`, `β`.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct PlateConstants {
+    /// `t³/12` (m³).
+    pub thickness_cubed_12: f64,
+    /// Plane-stress first Lamé constant `Eν/(1 − ν²)` (Pa).
+    pub alpha: f64,
+    /// Shear modulus `E/(2(1 + ν))` (Pa).
+    pub beta: f64,
+}
+
+impl PlateConstants {
+    /// The constants of `material`.
+    pub fn of(material: &crate::Material) -> PlateConstants {
+        PlateConstants {
+            thickness_cubed_12: material.thickness().powi(3) / 12.0,
+            alpha: material.lame_alpha(),
+            beta: material.lame_beta(),
+        }
+    }
+}
+
+#[derive(Clone, Copy)]
+struct V3<S> {
+    x: S,
+    y: S,
+    z: S,
+}
+
+impl<S: DualNum<Primitive = f64> + Copy> V3<S> {
+    fn add(self, o: V3<S>) -> V3<S> {
+        V3 {
+            x: self.x + o.x,
+            y: self.y + o.y,
+            z: self.z + o.z,
+        }
+    }
+    fn sub(self, o: V3<S>) -> V3<S> {
+        V3 {
+            x: self.x - o.x,
+            y: self.y - o.y,
+            z: self.z - o.z,
+        }
+    }
+    fn scale(self, s: f64) -> V3<S> {
+        V3 {
+            x: self.x * s,
+            y: self.y * s,
+            z: self.z * s,
+        }
+    }
+    fn dot(self, o: V3<S>) -> S {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    fn cross(self, o: V3<S>) -> V3<S> {
+        V3 {
+            x: self.y * o.z - self.z * o.y,
+            y: self.z * o.x - self.x * o.z,
+            z: self.x * o.y - self.y * o.x,
+        }
+    }
+}
+
+/// The entries `(I₀, I₁, I₂)` of the face `q` with opposite vertices `o` (`None`: the
+/// edge bends as a boundary). The neighbour across the edge opposite `qᵢ` is the face
+/// `(q_{i+2}, q_{i+1}, oᵢ)`: the shared edge reversed, as in a consistently oriented mesh.
+fn entries<S: DualNum<Primitive = f64> + Copy>(q: [V3<S>; 3], o: [Option<V3<S>>; 3]) -> [S; 3] {
+    let n = q[1].sub(q[0]).cross(q[2].sub(q[0]));
+    std::array::from_fn(|i| {
+        let (a, b) = (q[(i + 1) % 3], q[(i + 2) % 3]);
+        let w = a.add(b).sub(q[i].scale(2.0));
+        let m = match o[i] {
+            Some(oi) => n.add(a.sub(b).cross(oi.sub(b))),
+            None => n,
+        };
+        w.dot(m) / m.dot(m).sqrt()
+    })
+}
+
+/// The face's energy in any scalar.
+fn energy_of<S: DualNum<Primitive = f64> + Copy>(
+    rest: &MidedgeRest,
+    c: &PlateConstants,
+    q: [V3<S>; 3],
+    o: [Option<V3<S>>; 3],
+) -> S {
+    let [i0, i1, i2] = entries(q, o);
+    // D = II − ĪI (symmetric), M = ā⁻¹ D.
+    let d = [
+        [i0 + i1 - rest.b_bar[(0, 0)], i0 - rest.b_bar[(0, 1)]],
+        [i0 - rest.b_bar[(1, 0)], i0 + i2 - rest.b_bar[(1, 1)]],
+    ];
+    let a = rest.abar_inv;
+    let m = |r: usize, k: usize| d[0][k] * a[(r, 0)] + d[1][k] * a[(r, 1)];
+    let (m00, m01, m10, m11) = (m(0, 0), m(0, 1), m(1, 0), m(1, 1));
+    let tr = m00 + m11;
+    let tr_m2 = m00 * m00 + m01 * m10 * 2.0 + m11 * m11;
+    (tr * tr * (0.5 * c.alpha) + tr_m2 * c.beta) * (c.thickness_cubed_12 * rest.area)
+}
+
+fn lift<S: DualNum<Primitive = f64> + Copy>(v: &Vec3) -> V3<S> {
+    V3 {
+        x: S::from(v.x),
+        y: S::from(v.y),
+        z: S::from(v.z),
+    }
+}
+
+/// The face's bending energy at `q` (its three vertices) with opposite vertices `o`.
+pub fn midedge_energy(
+    rest: &MidedgeRest,
+    c: &PlateConstants,
+    q: &[Vec3; 3],
+    o: &[Option<Vec3>; 3],
+) -> f64 {
+    energy_of::<f64>(rest, c, q.map(|v| lift(&v)), o.map(|v| v.map(|v| lift(&v))))
+}
+
+/// The energy with its gradient and Hessian over the 18 coordinates `(q₀, q₁, q₂, o₀, o₁,
+/// o₂)` (the rows of a missing opposite vertex are zero).
+pub fn midedge_energy_derivatives(
+    rest: &MidedgeRest,
+    c: &PlateConstants,
+    q: &[Vec3; 3],
+    o: &[Option<Vec3>; 3],
+) -> (f64, Vec18, Mat18) {
+    let flat = Vec18::from_fn(|i, _| {
+        let v = if i < 9 {
+            q[i / 3]
+        } else {
+            o[i / 3 - 3].unwrap_or_else(Vec3::zeros)
+        };
+        v[i % 3]
+    });
+    let present = o.map(|v| v.is_some());
+    hessian(
+        |v: SVector<Dual2SVec64<18>, 18>| {
+            let p = |k: usize| V3 {
+                x: v[3 * k],
+                y: v[3 * k + 1],
+                z: v[3 * k + 2],
+            };
+            let qs = [p(0), p(1), p(2)];
+            let os = std::array::from_fn(|i| present[i].then(|| p(3 + i)));
+            energy_of(rest, c, qs, os)
+        },
+        &flat,
+    )
+}

@@ -1,0 +1,221 @@
+//! Mid-edge bending (`shell_core::energy::midedge`) against the plate: libshell's values
+//! for its average formulation with the St. Venant–Kirchhoff material on one hinge, the
+//! derivatives against central differences, and a cylinder against `(D/2) κ² A`.
+
+use fold_mesh::{Mesh, Resolution};
+use nalgebra::Matrix2;
+use shell_core::energy::midedge::{
+    midedge_energy, midedge_energy_derivatives, MidedgeRest, PlateConstants,
+};
+use shell_core::{Material, Vec3};
+
+use crate::common::{rand_vec, rng};
+
+/// libshell's two-face test: E = 1, ν = 0.3, t = 0.01, faces (0, 1, 2) and (1, 0, 3),
+/// V3 = (0.5, −cos θ, −sin θ), at rest flat (θ = 0).
+fn hinge_energy(theta_deg: f64) -> f64 {
+    let material = Material::new(1.0, 0.3, 0.01, 1.0).unwrap();
+    let c = PlateConstants::of(&material);
+    let th = theta_deg.to_radians();
+    let v = |t: f64| {
+        [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.5, 1.0, 0.0),
+            Vec3::new(0.5, -t.cos(), -t.sin()),
+        ]
+    };
+    let (rest, x) = (v(0.0), v(th));
+    let faces: [([usize; 3], [Option<usize>; 3]); 2] = [
+        ([0, 1, 2], [None, None, Some(3)]),
+        ([1, 0, 3], [None, None, Some(2)]),
+    ];
+    faces
+        .iter()
+        .map(|(f, o)| {
+            let r = MidedgeRest::new(f.map(|i| rest[i]), Matrix2::zeros()).unwrap();
+            midedge_energy(&r, &c, &f.map(|i| x[i]), &o.map(|i| i.map(|i| x[i])))
+        })
+        .sum()
+}
+
+#[test]
+fn one_hinge_matches_libshells_average_formulation() {
+    for (theta, want) in [
+        (10.0, 1.391231409138e-09),
+        (30.0, 1.226873591718e-08),
+        (60.0, 4.578754578755e-08),
+        (90.0, 9.157509157509e-08),
+    ] {
+        let got = hinge_energy(theta);
+        assert!(
+            ((got - want) / want).abs() < 1e-9,
+            "θ = {theta}°: {got:.12e}, libshell {want:.12e}"
+        );
+    }
+    assert_eq!(hinge_energy(0.0), 0.0);
+}
+
+#[test]
+fn midedge_derivatives_match_finite_differences() {
+    let material = Material::preset("kami").unwrap();
+    let c = PlateConstants::of(&material);
+    let mut r = rng(701);
+    let mut worst: f64 = 0.0;
+    for k in 0..30 {
+        let q0 = [
+            Vec3::zeros(),
+            Vec3::new(0.005, 0.0, 0.0),
+            Vec3::new(0.0025, 0.0045, 0.0),
+        ];
+        let o0 = [
+            Vec3::new(0.006, 0.004, 0.0),
+            Vec3::new(-0.002, 0.003, 0.0),
+            Vec3::new(0.0025, -0.004, 0.0),
+        ];
+        let rest = MidedgeRest::new(q0, Matrix2::zeros()).unwrap();
+        let q = q0.map(|p| p + rand_vec(&mut r, 5e-4));
+        let present = [k % 2 == 0, true, k % 3 != 0];
+        let o: [Option<Vec3>; 3] =
+            std::array::from_fn(|i| present[i].then(|| o0[i] + rand_vec(&mut r, 5e-4)));
+        let (e, g, h) = midedge_energy_derivatives(&rest, &c, &q, &o);
+        assert!((e - midedge_energy(&rest, &c, &q, &o)).abs() <= 1e-14 * e.abs());
+        let flat: Vec<f64> = (0..18)
+            .map(|i| {
+                if i < 9 {
+                    q[i / 3][i % 3]
+                } else {
+                    o[i / 3 - 3].map_or(0.0, |v| v[i % 3])
+                }
+            })
+            .collect();
+        let unflat = |v: &[f64]| {
+            let p = |k: usize| Vec3::new(v[3 * k], v[3 * k + 1], v[3 * k + 2]);
+            let qs = [p(0), p(1), p(2)];
+            let os: [Option<Vec3>; 3] = std::array::from_fn(|i| present[i].then(|| p(3 + i)));
+            (qs, os)
+        };
+        let step = 1e-7;
+        for i in 0..18 {
+            let (mut a, mut b) = (flat.clone(), flat.clone());
+            a[i] += step;
+            b[i] -= step;
+            let ((qa, oa), (qb, ob)) = (unflat(&a), unflat(&b));
+            let fd = (midedge_energy(&rest, &c, &qa, &oa) - midedge_energy(&rest, &c, &qb, &ob))
+                / (2.0 * step);
+            let err = (fd - g[i]).abs() / g.norm();
+            worst = worst.max(err);
+            assert!(err < 1e-6, "case {k}, coordinate {i}: {fd:e} vs {:e}", g[i]);
+            let ga = midedge_energy_derivatives(&rest, &c, &qa, &oa).1;
+            let gb = midedge_energy_derivatives(&rest, &c, &qb, &ob).1;
+            let col = (ga - gb) / (2.0 * step);
+            let err = (col - h.column(i)).norm() / h.norm();
+            worst = worst.max(err);
+            assert!(err < 1e-6, "case {k}, Hessian column {i}: error {err:e}");
+            if i >= 9 && !present[i / 3 - 3] {
+                assert_eq!(g[i], 0.0);
+            }
+        }
+    }
+    eprintln!("mid-edge derivatives: worst relative error {worst:.2e}");
+}
+
+/// The energy of a rectangle wrapped on a cylinder of curvature `kappa` against the plate,
+/// as relative errors `(faces with three neighbours, whole sheet)`: the interior faces'
+/// energy against `(D/2) κ² A` over their rest area, and the sheet's against the same over
+/// the whole area. `along`: the mesh's rows run along the curved direction.
+fn cylinder_errors(along: bool, edge: f64) -> (f64, f64) {
+    let material = Material::preset("printer-paper").unwrap();
+    let c = PlateConstants::of(&material);
+    let (w, h, kappa) = (0.06, 0.04, 20.0);
+    let mesh = Mesh::rectangle(w, h, Resolution::EdgeLength(edge)).unwrap();
+    let wrap = |p: [f64; 2]| {
+        let (s, t) = if along { (p[0], p[1]) } else { (p[1], p[0]) };
+        let (x, z) = ((s * kappa).sin() / kappa, (1.0 - (s * kappa).cos()) / kappa);
+        if along {
+            Vec3::new(x, t, z)
+        } else {
+            Vec3::new(t, x, z)
+        }
+    };
+    let flat: Vec<Vec3> = mesh
+        .uvs()
+        .iter()
+        .map(|p| Vec3::new(p[0], p[1], 0.0))
+        .collect();
+    let x: Vec<Vec3> = mesh.uvs().iter().map(|&p| wrap(p)).collect();
+    let (mut total, mut interior, mut interior_area) = (0.0, 0.0, 0.0);
+    for f in mesh.faces() {
+        let verts = mesh.face_vertices(f).map(|v| v.idx());
+        // The vertex across the edge opposite vertex i, if that edge has a second face.
+        let opposite: [Option<usize>; 3] = std::array::from_fn(|i| {
+            let (a, b) = (verts[(i + 1) % 3], verts[(i + 2) % 3]);
+            let he = mesh
+                .face_halfedges(f)
+                .into_iter()
+                .find(|&he| (mesh.origin(he).idx(), mesh.head(he).idx()) == (a, b))?;
+            let twin = he.twin();
+            mesh.face_of(twin)?;
+            Some(mesh.origin(mesh.next(mesh.next(twin))).idx())
+        });
+        let rest = MidedgeRest::new(verts.map(|v| flat[v]), Matrix2::zeros()).unwrap();
+        let e = midedge_energy(
+            &rest,
+            &c,
+            &verts.map(|v| x[v]),
+            &opposite.map(|o| o.map(|v| x[v])),
+        );
+        total += e;
+        if opposite.iter().all(Option::is_some) {
+            interior += e;
+            interior_area += rest.area;
+        }
+    }
+    let density = 0.5 * material.bending_stiffness() * kappa * kappa;
+    (
+        interior / (density * interior_area) - 1.0,
+        total / (density * w * h) - 1.0,
+    )
+}
+
+/// A cylinder (κ = 20 /m, printer paper) against the plate's `(D/2) κ² A` with `D` from the
+/// material. Measured on these near-equilateral meshes: with the rows across the curved
+/// direction the interior faces converge at second order (−0.074, −0.020, −0.005 % at 4, 2,
+/// 1 mm edges); with the rows along it at first order (−3.4, −1.8, −0.89 %): the average
+/// formulation is exact only where the stencil is symmetric about the edge. Faces on the
+/// outline see no curvature across their free edge (it takes the face's own normal), a
+/// deficit one face wide: the whole sheet is −8.4, −4.4, −2.2 % off across the rows and
+/// −1.5, −0.9, −0.4 % along them.
+#[test]
+fn a_cylinder_bends_with_the_plates_stiffness_on_either_mesh_orientation() {
+    let (across, _) = cylinder_errors(false, 0.002);
+    assert!(
+        across.abs() < 1e-3,
+        "rows across: interior {:+.4} %",
+        100.0 * across
+    );
+    let coarse = cylinder_errors(true, 0.004).0;
+    let fine = cylinder_errors(true, 0.001).0;
+    eprintln!(
+        "cylinder: rows across {:+.4} % at 2 mm; rows along {:+.3} % at 4 mm, {:+.3} % at 1 mm",
+        100.0 * across,
+        100.0 * coarse,
+        100.0 * fine
+    );
+    assert!(
+        fine.abs() < 0.01,
+        "rows along: interior {:+.3} % at 1 mm",
+        100.0 * fine
+    );
+    assert!(
+        coarse.abs() > 3.0 * fine.abs(),
+        "rows along: no convergence ({coarse:e} → {fine:e})"
+    );
+    // The outline's deficit shrinks with the face size.
+    let (_, sheet_coarse) = cylinder_errors(false, 0.004);
+    let (_, sheet_fine) = cylinder_errors(false, 0.001);
+    assert!(
+        sheet_fine.abs() < 0.3 * sheet_coarse.abs(),
+        "outline deficit {sheet_coarse:e} → {sheet_fine:e}"
+    );
+}
