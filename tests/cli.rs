@@ -355,6 +355,11 @@ fn every_script_error_names_its_place_exits_2_and_writes_nothing() {
             &["sequence.toml:6:", "step 1", "2 angles for 1 folds"],
         ),
         (
+            "bending.toml",
+            "[paper]\nwidth = 0.1\nheight = 0.1\nbending = \"plate\"\n".to_string(),
+            &["bending.toml:1:", "bending: unknown bending model \"plate\"; choices: hinge, midedge"],
+        ),
+        (
             "thick.toml",
             "[paper]\nwidth = 0.1\nheight = 0.1\nmaterial = { youngs_modulus = 4e9, poisson = 0.3, thickness = 0.0, density = 800 }\n".to_string(),
             &["thick.toml:1:", "thickness t = 0"],

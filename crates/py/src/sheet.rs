@@ -240,6 +240,8 @@ struct SolverArgs<'a> {
     max_angle_step: Option<f64>,
     /// Paper–paper contact, as a script's `[contact]`.
     contact: ContactSpec,
+    /// The bending model's name ("hinge", "midedge"; `None`: hinge).
+    bending: Option<&'a str>,
 }
 
 /// A fold's creases from `(from, to, angle)` triples.
@@ -250,8 +252,16 @@ impl Sheet {
     /// gravity along −z, integrator, Rayleigh damping).
     fn build(mesh: Mesh, material: shell_core::Material, s: &SolverArgs<'_>) -> PyResult<Sheet> {
         let dt = check_dt(s.dt)?;
+        let bending = s
+            .bending
+            .map_or(
+                Ok(shell_core::BendingModel::Hinge),
+                shell_core::BendingModel::from_name,
+            )
+            .map_err(value_error)?;
         let opts = ModelOptions {
             gravity: s.gravity.then(|| Vec3::new(0.0, 0.0, -9.81)),
+            bending,
             ..ModelOptions::default()
         };
         let integrator = Integrator::from_name(s.integrator).map_err(value_error)?;
@@ -419,7 +429,7 @@ impl Sheet {
     /// triangles when `edge_length` is None, else near-equilateral triangles of about that
     /// edge length (m). Flat at rest at z = 0.
     #[staticmethod]
-    #[pyo3(signature = (width, height, material=None, edge_length=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, contact=None, barrier_distance=None, contact_stiffness=None, friction=None))]
+    #[pyo3(signature = (width, height, material=None, edge_length=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, contact=None, barrier_distance=None, contact_stiffness=None, friction=None, bending=None))]
     #[allow(clippy::too_many_arguments)]
     fn rectangle(
         width: f64,
@@ -435,6 +445,7 @@ impl Sheet {
         barrier_distance: Option<f64>,
         contact_stiffness: Option<f64>,
         friction: Option<f64>,
+        bending: Option<&str>,
     ) -> PyResult<Sheet> {
         let res = edge_length.map_or(Resolution::Minimal, Resolution::EdgeLength);
         let mesh = Mesh::rectangle(width, height, res).map_err(|e| value_error(e.to_string()))?;
@@ -451,6 +462,7 @@ impl Sheet {
                 stiffness: contact_stiffness,
                 friction,
             },
+            bending,
         };
         Sheet::build(mesh, material_of(material)?, &s)
     }
@@ -458,7 +470,7 @@ impl Sheet {
     /// Any flat sheet: material coordinates `uv` (N, 2) float64 in metres and
     /// counter-clockwise triangles `faces` (M, 3) of vertex indices (any integer dtype).
     #[staticmethod]
-    #[pyo3(signature = (uv, faces, material=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, contact=None, barrier_distance=None, contact_stiffness=None, friction=None))]
+    #[pyo3(signature = (uv, faces, material=None, *, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, contact=None, barrier_distance=None, contact_stiffness=None, friction=None, bending=None))]
     #[allow(clippy::too_many_arguments)]
     fn from_mesh(
         uv: &Bound<'_, PyAny>,
@@ -473,6 +485,7 @@ impl Sheet {
         barrier_distance: Option<f64>,
         contact_stiffness: Option<f64>,
         friction: Option<f64>,
+        bending: Option<&str>,
     ) -> PyResult<Sheet> {
         let uv = float_rows::<2>(uv, "uv", None)?;
         let faces = index_rows::<3>(faces, "faces")?;
@@ -490,6 +503,7 @@ impl Sheet {
                 stiffness: contact_stiffness,
                 friction,
             },
+            bending,
         };
         Sheet::build(mesh, material_of(material)?, &s)
     }
@@ -501,7 +515,7 @@ impl Sheet {
     /// path following, the largest rest-angle change per sub-step in degrees (None: no
     /// limit), as a script's `[solver] max_angle_step`.
     #[staticmethod]
-    #[pyo3(signature = (path, material=None, *, size=None, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, max_angle_step=None, contact=None, barrier_distance=None, contact_stiffness=None, friction=None))]
+    #[pyo3(signature = (path, material=None, *, size=None, integrator="backward-euler", dt=1.0/30.0, gravity=false, mass_damping=0.0, stiffness_damping=0.0, max_angle_step=None, contact=None, barrier_distance=None, contact_stiffness=None, friction=None, bending=None))]
     #[allow(clippy::too_many_arguments)]
     fn from_pattern(
         path: std::path::PathBuf,
@@ -517,6 +531,7 @@ impl Sheet {
         barrier_distance: Option<f64>,
         contact_stiffness: Option<f64>,
         friction: Option<f64>,
+        bending: Option<&str>,
     ) -> PyResult<Sheet> {
         if !shell_core::script::is_pattern(&path) {
             return Err(value_error(format!(
@@ -542,6 +557,7 @@ impl Sheet {
                 stiffness: contact_stiffness,
                 friction,
             },
+            bending,
         };
         Sheet::build(mesh, material_of(material)?, &s)
     }

@@ -65,6 +65,18 @@ def test_fold_creases_folds_a_sequence_by_fold_id() -> None:
         sheet.fold_creases([0], [10.0], angle=10.0)
 
 
+def test_midedge_bending_is_an_option_of_the_sheet() -> None:
+    hinge = Sheet.rectangle(0.05, 0.03, "kami", 0.01)
+    midedge = Sheet.rectangle(0.05, 0.03, "kami", 0.01, bending="midedge")
+    for s in (hinge, midedge):
+        s.fold("bottom-mid", "top-mid", 90.0, duration=0.5)
+        s.run(1.0)
+        creases = np.array([k == "valley" for k in s.edge_kinds])
+        np.testing.assert_allclose(s.edge_angles()[creases], 90.0, atol=1.0)
+    with pytest.raises(ValueError, match="unknown bending model \"plate\"; choices: hinge, midedge"):
+        Sheet.rectangle(0.05, 0.03, "kami", 0.01, bending="plate")
+
+
 def test_bad_patterns_raise_value_errors_naming_the_place(tmp_path: Path) -> None:
     bad = tmp_path / "bad.svg"
     bad.write_text(ONE_VALLEY.replace('stroke="blue"', 'stroke="orange"'))

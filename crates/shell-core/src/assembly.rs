@@ -22,20 +22,20 @@ pub struct Pattern {
     /// index, or `u32::MAX` when it lands on a pinned dof or in the upper triangle.
     slots: Vec<u32>,
     /// Element vertex lists as recorded (to detect a model that changed under the pattern).
-    elem_verts: Vec<[usize; 4]>,
+    elem_verts: Vec<[usize; 6]>,
 }
 
 const SKIP: u32 = u32::MAX;
 
 /// Records which vertices each element couples.
 struct Recorder {
-    elems: Vec<[usize; 4]>,
+    elems: Vec<[usize; 6]>,
 }
 
 impl ElementSink for Recorder {
     fn add(&mut self, verts: &[usize], _: f64, _: &[f64], _: Option<&[f64]>) {
         if verts.len() >= 3 {
-            let mut e = [usize::MAX; 4];
+            let mut e = [usize::MAX; 6];
             e[..verts.len()].copy_from_slice(verts);
             self.elems.push(e);
         }
@@ -242,18 +242,8 @@ impl Pattern {
 
     /// True when `model` still has the elements this pattern was built for.
     pub fn matches(&self, model: &ShellModel) -> bool {
-        let nf = model.faces().len();
-        let nh = model.hinges().len();
-        if nf + nh != self.elem_verts.len() {
-            return false;
-        }
-        model
-            .faces()
-            .iter()
-            .map(|f| [f[0], f[1], f[2], usize::MAX])
-            .chain(model.hinges().iter().map(|h| h.verts.map(|v| v.idx())))
-            .zip(&self.elem_verts)
-            .all(|(a, b)| a == *b)
+        let mut it = model.element_vertices();
+        self.elem_verts.iter().all(|e| it.next() == Some(*e)) && it.next().is_none()
     }
 }
 

@@ -28,6 +28,13 @@ pub enum Element {
         /// Its vertices `[x0, x1, x2, x3]`.
         verts: [usize; 4],
     },
+    /// A face's mid-edge bending element (index into the mesh's faces).
+    MidedgeFace {
+        /// Face index.
+        index: usize,
+        /// The face's vertices.
+        verts: [usize; 3],
+    },
     /// The gravity term of one vertex.
     Gravity {
         /// The vertex.
@@ -48,6 +55,9 @@ impl fmt::Display for Element {
             Element::Face { index, verts } => write!(f, "face {index} {verts:?}"),
             Element::Hinge { index, verts } => write!(f, "hinge {index} {verts:?}"),
             Element::Crease { index, verts } => write!(f, "crease hinge {index} {verts:?}"),
+            Element::MidedgeFace { index, verts } => {
+                write!(f, "mid-edge bending of face {index} {verts:?}")
+            }
             Element::Gravity { vertex } => write!(f, "gravity at vertex {vertex}"),
             Element::PointForce { index, vertex } => {
                 write!(f, "point force {index} at vertex {vertex}")

@@ -41,7 +41,7 @@ mod simulation;
 mod sink;
 mod state;
 
-pub use energy::{AngleParam, CreaseModel, MembraneModel};
+pub use energy::{AngleParam, BendingModel, CreaseModel, MembraneModel};
 pub use error::{CoreError, Element};
 pub use material::{Material, PAPER_FRICTION, PRESET_NAMES};
 pub use model::{EnergyBreakdown, Eval, Hessian, ModelOptions, ShellModel};

@@ -10,6 +10,10 @@ use crate::energy::{
         AngleParam, HingeParams, Mat12, Vec12,
     },
     membrane::{membrane_kernel, stvk_energy, FaceRest, Mat9, MembraneModel, MembraneParams, Vec9},
+    midedge::{
+        midedge_energy, midedge_energy_derivatives, second_fundamental_form, BendingModel,
+        MidedgeRest, PlateConstants,
+    },
 };
 use crate::sink::{ElementSink, GradientSink, NullSink};
 use crate::{CoreError, Element, Material, Vec3};
@@ -47,14 +51,17 @@ impl Eval {
     }
 }
 
-/// Zero gradients handed to the sink in [`Eval::Energy`] mode (12 = a hinge's 4 vertices).
-const ZEROS: [f64; 12] = [0.0; 12];
+/// Zero gradients handed to the sink in [`Eval::Energy`] mode (18 = a mid-edge face's 6
+/// vertices, the largest element).
+const ZEROS: [f64; 18] = [0.0; 18];
 
 /// Options of [`ShellModel::new`].
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct ModelOptions {
     /// Membrane energy density (default St. Venant–Kirchhoff).
     pub membrane: MembraneModel,
+    /// How plain paper bends (default: hinges). Creases are hinges in either model.
+    pub bending: BendingModel,
     /// Angle parametrisation every hinge starts with (default θ); per hinge:
     /// [`ShellModel::set_angle_param`].
     pub angle_param: AngleParam,
@@ -104,6 +111,9 @@ pub struct ShellModel {
     rest_positions: Vec<Vec3>,
     face_verts: Vec<[usize; 3]>,
     face_rest: Vec<FaceRest>,
+    bending: BendingModel,
+    plate: PlateConstants,
+    midedge: Vec<MidedgeFace>,
     hinges: Vec<Hinge>,
     hinge_verts: Vec<[usize; 4]>,
     hinge_params: Vec<HingeParams>,
@@ -190,7 +200,14 @@ impl ShellModel {
             face_verts.iter().zip(&face_rest).map(|(v, r)| (*v, r.area)),
             material.mass_per_area(),
         );
+        let midedge = match opts.bending {
+            BendingModel::Hinge => Vec::new(),
+            BendingModel::Midedge => midedge_faces(&face_verts, &hinges, &rest_positions)?,
+        };
         Ok(ShellModel {
+            bending: opts.bending,
+            plate: PlateConstants::of(material),
+            midedge,
             material: *material,
             membrane_model: opts.membrane,
             membrane_params: MembraneParams::from_material(material),
@@ -423,6 +440,7 @@ impl ShellModel {
         self.check_positions(x)?;
         let mut out = EnergyBreakdown::default();
         self.eval_faces(x, eval, &mut out, sink)?;
+        self.eval_midedge(x, eval, &mut out, sink)?;
         self.eval_hinges(x, eval, &mut out, sink)?;
         self.eval_loads(x, &mut out, sink)?;
         Ok(out)
@@ -481,6 +499,9 @@ impl ShellModel {
         let mut g12 = Vec12::zeros();
         let mut h12 = Mat12::zeros();
         for (i, (v, p)) in self.hinge_verts.iter().zip(&self.hinge_params).enumerate() {
+            if !self.bends_at_hinge(i) {
+                continue;
+            }
             let xs = [x[v[0]], x[v[1]], x[v[2]], x[v[3]]];
             let e = if eval == Eval::Energy {
                 hinge_energy_only(p, &xs)
@@ -505,6 +526,160 @@ impl ShellModel {
             derivs.emit(sink, v, e, eval, at_barrier, || self.hinge_element(i))?;
         }
         Ok(())
+    }
+
+    /// True when hinge `i` is an element: every crease, and plain hinges under
+    /// [`BendingModel::Hinge`] (under [`BendingModel::Midedge`] the faces bend instead).
+    fn bends_at_hinge(&self, i: usize) -> bool {
+        self.is_crease[i] || self.bending == BendingModel::Hinge
+    }
+
+    fn eval_midedge(
+        &self,
+        x: &[Vec3],
+        eval: Eval,
+        out: &mut EnergyBreakdown,
+        sink: &mut impl ElementSink,
+    ) -> Result<(), CoreError> {
+        let (hessian, project) = eval.hessian();
+        let mut verts = Vec::with_capacity(6);
+        let mut grad = Vec::with_capacity(18);
+        let mut hess = Vec::with_capacity(18 * 18);
+        for (i, f) in self.midedge.iter().enumerate() {
+            let q = f.verts.map(|v| x[v]);
+            let o = f.opposite.map(|v| v.map(|v| x[v]));
+            let element = || Element::MidedgeFace {
+                index: i,
+                verts: f.verts,
+            };
+            verts.clear();
+            verts.extend_from_slice(&f.verts);
+            verts.extend(f.opposite.iter().flatten());
+            if eval == Eval::Energy {
+                let e = midedge_energy(&f.rest, &self.plate, &q, &o);
+                Self::check_energy(e, false, element())?;
+                out.bend += e;
+                sink.add(&verts, e, &ZEROS[..3 * verts.len()], None);
+                continue;
+            }
+            let (e, g, h) = midedge_energy_derivatives(&f.rest, &self.plate, &q, &o);
+            Self::check_energy(e, false, element())?;
+            out.bend += e;
+            // The rows of the vertices present, in `verts` order.
+            let rows: Vec<usize> = (0..6)
+                .filter(|&k| k < 3 || f.opposite[k - 3].is_some())
+                .flat_map(|k| 3 * k..3 * k + 3)
+                .collect();
+            grad.clear();
+            grad.extend(rows.iter().map(|&r| g[r]));
+            hess.clear();
+            if hessian {
+                let m = rows.len();
+                let mut dense = nalgebra::DMatrix::from_fn(m, m, |a, b| h[(rows[a], rows[b])]);
+                if project {
+                    dense = project_psd_dense(dense);
+                }
+                hess.extend_from_slice(dense.as_slice());
+            }
+            let derivs = Derivatives {
+                grad: &grad,
+                hess: hessian.then_some(hess.as_slice()),
+            };
+            derivs.emit(sink, &verts, e, eval, false, element)?;
+        }
+        Ok(())
+    }
+
+    /// Makes the current shape of plain paper its rest bending under
+    /// [`BendingModel::Midedge`] (each face's rest form the current one); no effect under
+    /// hinges (their rest angles are set per hinge).
+    pub fn set_rest_bending_to_current(&mut self, x: &[Vec3]) -> Result<(), CoreError> {
+        self.check_positions(x)?;
+        for f in &mut self.midedge {
+            let q = f.verts.map(|v| x[v]);
+            let o = f.opposite.map(|v| v.map(|v| x[v]));
+            f.rest.b_bar = second_fundamental_form(&q, &o);
+        }
+        Ok(())
+    }
+
+    /// The mid-edge faces' rest forms by vertex triple (empty under hinges, or when every
+    /// face is flat at rest).
+    pub fn rest_bending(&self) -> std::collections::HashMap<[usize; 3], nalgebra::Matrix2<f64>> {
+        if self
+            .midedge
+            .iter()
+            .all(|f| f.rest.b_bar == nalgebra::Matrix2::zeros())
+        {
+            return Default::default();
+        }
+        self.midedge
+            .iter()
+            .map(|f| (f.verts, f.rest.b_bar))
+            .collect()
+    }
+
+    /// After surgery: faces with the same vertices as before keep their rest forms
+    /// (`old`, from [`ShellModel::rest_bending`]); new faces of a sheet that had curved
+    /// rest forms take the current shape's (the surgery leaves them where they are, as a
+    /// cut carries the shape over unchanged).
+    ///
+    /// # Errors
+    /// As [`ShellModel::set_rest_bending_to_current`].
+    pub fn carry_rest_bending(
+        &mut self,
+        old: &std::collections::HashMap<[usize; 3], nalgebra::Matrix2<f64>>,
+        x: &[Vec3],
+    ) -> Result<(), CoreError> {
+        if old.is_empty() || self.midedge.is_empty() {
+            return Ok(());
+        }
+        self.check_positions(x)?;
+        for f in &mut self.midedge {
+            f.rest.b_bar = match old.get(&f.verts) {
+                Some(b) => *b,
+                None => second_fundamental_form(
+                    &f.verts.map(|v| x[v]),
+                    &f.opposite.map(|v| v.map(|v| x[v])),
+                ),
+            };
+        }
+        Ok(())
+    }
+
+    /// The bending model.
+    pub fn bending(&self) -> BendingModel {
+        self.bending
+    }
+
+    /// The vertices of every element with a Hessian, in [`ShellModel::eval`]'s order (faces,
+    /// mid-edge faces, bending hinges), padded with `usize::MAX`: what a sparse pattern is
+    /// built for.
+    pub fn element_vertices(&self) -> impl Iterator<Item = [usize; 6]> + '_ {
+        let pad = |v: &[usize]| {
+            let mut e = [usize::MAX; 6];
+            e[..v.len()].copy_from_slice(v);
+            e
+        };
+        self.face_verts
+            .iter()
+            .map(move |f| pad(f))
+            .chain(self.midedge.iter().map(move |f| {
+                let v: Vec<usize> = f
+                    .verts
+                    .iter()
+                    .chain(f.opposite.iter().flatten())
+                    .copied()
+                    .collect();
+                pad(&v)
+            }))
+            .chain(
+                self.hinge_verts
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| self.bends_at_hinge(*i))
+                    .map(move |(_, h)| pad(h)),
+            )
     }
 
     fn eval_loads(
@@ -672,4 +847,59 @@ fn check_derivs(
         }
     }
     Ok(())
+}
+
+/// One face's mid-edge bending element.
+#[derive(Clone, Debug)]
+struct MidedgeFace {
+    verts: [usize; 3],
+    /// The vertex across the edge opposite each vertex; `None` on the outline and across
+    /// creases (which bend through their own springs).
+    opposite: [Option<usize>; 3],
+    rest: MidedgeRest,
+}
+
+/// The mid-edge elements of every face, flat at rest.
+fn midedge_faces(
+    faces: &[[usize; 3]],
+    hinges: &[Hinge],
+    rest: &[Vec3],
+) -> Result<Vec<MidedgeFace>, CoreError> {
+    let mut opposite = vec![[None; 3]; faces.len()];
+    for h in hinges.iter().filter(|h| !h.kind.is_crease()) {
+        let [_, _, a, b] = h.verts.map(|v| v.idx());
+        for (face, own, other) in [(h.faces[0].idx(), a, b), (h.faces[1].idx(), b, a)] {
+            let k = faces[face]
+                .iter()
+                .position(|&v| v == own)
+                .expect("hinge vertex in its face");
+            opposite[face][k] = Some(other);
+        }
+    }
+    faces
+        .iter()
+        .zip(opposite)
+        .enumerate()
+        .map(|(i, (&verts, opposite))| {
+            let r = MidedgeRest::new(verts.map(|v| rest[v]), nalgebra::Matrix2::zeros())
+                .ok_or_else(|| {
+                    CoreError::InvalidMesh(format!("face {i} {verts:?} has no positive rest area"))
+                })?;
+            Ok(MidedgeFace {
+                verts,
+                opposite,
+                rest: r,
+            })
+        })
+        .collect()
+}
+
+/// The nearest positive-semidefinite matrix (eigenvalues clamped at zero).
+fn project_psd_dense(h: nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
+    let eig = nalgebra::SymmetricEigen::new(h);
+    if eig.eigenvalues.iter().all(|&l| l >= 0.0) {
+        return eig.recompose();
+    }
+    let d = nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|l| l.max(0.0)));
+    &eig.eigenvectors * d * eig.eigenvectors.transpose()
 }

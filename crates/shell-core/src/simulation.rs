@@ -231,6 +231,7 @@ impl Simulation {
                 self.model.set_rest_angle(i, a)?;
             }
         }
+        self.model.set_rest_bending_to_current(&self.state.x)?;
         Ok(())
     }
 
@@ -570,7 +571,10 @@ impl Simulation {
             transfer.flipped_edges.extend(flipped);
         }
         // Rebuild the rest data for the new mesh and carry hinge data over.
+        let old_rest_bending = self.model.rest_bending();
         self.model = ShellModel::new(&self.mesh, &self.material, &self.options)?;
+        self.model
+            .carry_rest_bending(&old_rest_bending, &self.state.x)?;
         let split: HashMap<EdgeId, EdgeId> = transfer
             .split_edges
             .iter()

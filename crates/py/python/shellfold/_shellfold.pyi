@@ -74,6 +74,7 @@ class Sheet:
         barrier_distance: Optional[float] = None,
         contact_stiffness: Optional[float] = None,
         friction: Optional[float] = None,
+        bending: Optional[str] = None,
     ) -> Sheet: ...
     @staticmethod
     def from_mesh(
@@ -90,6 +91,7 @@ class Sheet:
         barrier_distance: Optional[float] = None,
         contact_stiffness: Optional[float] = None,
         friction: Optional[float] = None,
+        bending: Optional[str] = None,
     ) -> Sheet: ...
     @staticmethod
     def from_pattern(
@@ -107,6 +109,7 @@ class Sheet:
         barrier_distance: Optional[float] = None,
         contact_stiffness: Optional[float] = None,
         friction: Optional[float] = None,
+        bending: Optional[str] = None,
     ) -> Sheet: ...
     def fold_pattern(
         self,

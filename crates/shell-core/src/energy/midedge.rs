@@ -35,6 +35,32 @@ use num_dual::{hessian, Dual2SVec64, DualNum};
 
 use crate::Vec3;
 
+/// How plain (non-crease) paper bends.
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum BendingModel {
+    /// Discrete Shells' hinges on the interior edges (`k = D/6` per edge).
+    #[default]
+    Hinge,
+    /// The plate's energy on each face's mid-edge second fundamental form (this module).
+    Midedge,
+}
+
+impl BendingModel {
+    /// The model named `name` ("hinge" or "midedge").
+    ///
+    /// # Errors
+    /// A message naming the choices.
+    pub fn from_name(name: &str) -> Result<BendingModel, String> {
+        match name {
+            "hinge" => Ok(BendingModel::Hinge),
+            "midedge" => Ok(BendingModel::Midedge),
+            other => Err(format!(
+                "unknown bending model \"{other}\"; choices: hinge, midedge"
+            )),
+        }
+    }
+}
+
 /// An element's gradient (18: the face's three vertices, then the three opposite ones).
 pub type Vec18 = SVector<f64, 18>;
 /// An element's Hessian.
@@ -175,6 +201,13 @@ fn lift<S: DualNum<Primitive = f64> + Copy>(v: &Vec3) -> V3<S> {
         y: S::from(v.y),
         z: S::from(v.z),
     }
+}
+
+/// The second fundamental form `II` of the face `q` with opposite vertices `o`, in its
+/// barycentric basis.
+pub fn second_fundamental_form(q: &[Vec3; 3], o: &[Option<Vec3>; 3]) -> Matrix2<f64> {
+    let [i0, i1, i2] = entries::<f64>(q.map(|v| lift(&v)), o.map(|v| v.map(|v| lift(&v))));
+    Matrix2::new(i0 + i1, i0, i0, i0 + i2)
 }
 
 /// The face's bending energy at `q` (its three vertices) with opposite vertices `o`.

@@ -18,3 +18,4 @@ pub use membrane::{
     green_strain, membrane_kernel, neo_hookean, stvk, stvk_energy, FaceRest, Mat9, MembraneModel,
     MembraneParams, Vec9,
 };
+pub use midedge::BendingModel;

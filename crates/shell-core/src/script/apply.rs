@@ -48,6 +48,7 @@ pub(crate) fn simulation_of(mesh: Mesh, script: &Script) -> Result<Simulation, S
     let mat = material(&p.material).map_err(SimError::Invalid)?;
     let opts = ModelOptions {
         gravity: p.gravity.then(|| Vec3::new(0.0, 0.0, -9.81)),
+        bending: p.bending_model().map_err(SimError::Invalid)?,
         ..ModelOptions::default()
     };
     let integrator = Integrator::from_name(&script.solver.integrator).map_err(SimError::Invalid)?;

@@ -94,6 +94,8 @@ pub fn parse_script(text: &str, file: &str) -> Result<Script, ScriptError> {
         )));
     }
     material(&p.material).map_err(paper_err)?;
+    p.bending_model()
+        .map_err(|m| paper_err(format!("bending: {m}")))?;
     match &p.mesh {
         MeshSpec::Named(n) if n != "minimal" => {
             return Err(paper_err(format!(

@@ -162,6 +162,7 @@ pub fn pattern_script(
             material: run.material.clone(),
             mesh: MeshSpec::Default,
             gravity: run.gravity,
+            bending: None,
         },
         solver: run.solver.clone(),
         contact: run.contact.clone(),

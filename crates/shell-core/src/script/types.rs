@@ -49,6 +49,23 @@ pub struct PaperSpec {
     /// Gravity along −z (9.81 m/s²). Default off.
     #[serde(default)]
     pub gravity: bool,
+    /// How plain paper bends: "hinge" (default, Discrete Shells' hinges) or "midedge" (the
+    /// plate's energy on each face's mid-edge curvature, with the material's Poisson ratio).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bending: Option<String>,
+}
+
+impl PaperSpec {
+    /// The bending model `bending` names.
+    ///
+    /// # Errors
+    /// A message naming the choices.
+    pub fn bending_model(&self) -> Result<crate::BendingModel, String> {
+        self.bending.as_deref().map_or(
+            Ok(crate::BendingModel::Hinge),
+            crate::BendingModel::from_name,
+        )
+    }
 }
 
 /// A material: a preset name or its constants.

@@ -219,3 +219,107 @@ fn a_cylinder_bends_with_the_plates_stiffness_on_either_mesh_orientation() {
         "outline deficit {sheet_coarse:e} → {sheet_fine:e}"
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// Through the model
+// ---------------------------------------------------------------------------------------
+
+fn midedge_model(mesh: &Mesh) -> shell_core::ShellModel {
+    let opts = shell_core::ModelOptions {
+        bending: shell_core::BendingModel::Midedge,
+        ..shell_core::ModelOptions::default()
+    };
+    shell_core::ShellModel::new(mesh, &Material::preset("kami").unwrap(), &opts).unwrap()
+}
+
+/// The model's gradient against central differences of its energy, and its Hessian against
+/// central differences of its gradient, on a bent and stretched sheet; flat at rest it has
+/// no energy and no force.
+#[test]
+fn the_midedge_model_has_exact_derivatives_and_rests_flat() {
+    use shell_core::{DenseSink, Eval, Hessian};
+    let mesh = Mesh::rectangle(0.02, 0.015, Resolution::EdgeLength(0.005)).unwrap();
+    let model = midedge_model(&mesh);
+    let flat = model.rest_positions().to_vec();
+    let (e0, g0) = model.gradient(&flat).unwrap();
+    // Bending exactly zero; the membrane's rounding only.
+    assert_eq!(e0.bend, 0.0);
+    assert!(e0.total() < 1e-25, "{e0:?}");
+    let worst = g0.iter().fold(0.0f64, |m, g| m.max(g.abs()));
+    assert!(worst < 1e-9, "force {worst:e} N at rest");
+    let mut r = rng(702);
+    let x: Vec<Vec3> = flat
+        .iter()
+        .map(|p| {
+            let z = 40.0 * (p.x - 0.01).powi(2) + 20.0 * p.x * p.y;
+            Vec3::new(p.x, p.y, z) + rand_vec(&mut r, 1e-5)
+        })
+        .collect();
+    let e = model.energy(&x).unwrap();
+    assert!(e.bend > 0.0 && e.crease == 0.0, "{e:?}");
+    let mut dense = DenseSink::new(x.len());
+    model
+        .eval(&x, Eval::Hessian(Hessian::Exact), &mut dense)
+        .unwrap();
+    let n = 3 * x.len();
+    let h = 1e-8;
+    let shifted = |k: usize, s: f64| {
+        let mut y = x.clone();
+        y[k / 3][k % 3] += s;
+        y
+    };
+    let gnorm = dense.grad.iter().map(|g| g * g).sum::<f64>().sqrt();
+    let hnorm = dense.hess.iter().map(|g| g * g).sum::<f64>().sqrt();
+    for k in 0..n {
+        let fd = (model.energy(&shifted(k, h)).unwrap().total()
+            - model.energy(&shifted(k, -h)).unwrap().total())
+            / (2.0 * h);
+        assert!(
+            (fd - dense.grad[k]).abs() < 1e-6 * gnorm,
+            "gradient {k}: {fd:e} vs {:e}",
+            dense.grad[k]
+        );
+        let (gp, gm) = (
+            model.gradient(&shifted(k, h)).unwrap().1,
+            model.gradient(&shifted(k, -h)).unwrap().1,
+        );
+        let col: f64 = (0..n)
+            .map(|i| ((gp[i] - gm[i]) / (2.0 * h) - dense.hess[k * n + i]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!(
+            col < 1e-6 * hnorm,
+            "Hessian column {k}: error {col:e} of {hnorm:e}"
+        );
+    }
+}
+
+/// Two triangles joined by one edge, the second turned about it: a plain edge bends the
+/// faces (mid-edge energy), a crease edge does not (its own spring takes the fold: the
+/// faces treat it as an outline edge).
+#[test]
+fn a_crease_edge_bends_through_its_spring_not_through_the_faces() {
+    use fold_mesh::{Crease, EdgeKind, FoldId};
+    let uv = vec![[0.0, 0.0], [0.01, 0.0], [0.005, 0.008], [0.005, -0.008]];
+    let mut mesh = Mesh::from_triangles(uv, &[[0, 1, 2], [1, 0, 3]]).unwrap();
+    let turned = |th: f64| {
+        vec![
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(0.01, 0.0, 0.0),
+            Vec3::new(0.005, 0.008, 0.0),
+            Vec3::new(0.005, -0.008 * th.cos(), -0.008 * th.sin()),
+        ]
+    };
+    let x = turned(0.5);
+    let plain = midedge_model(&mesh).energy(&x).unwrap();
+    assert!(plain.bend > 0.0 && plain.crease == 0.0, "{plain:?}");
+    let shared = mesh
+        .edges()
+        .find(|&e| !mesh.is_boundary_edge(e))
+        .expect("one interior edge");
+    mesh.set_edge_kind(shared, EdgeKind::Crease(Crease::new(FoldId(0), 90.0)))
+        .unwrap();
+    let creased = midedge_model(&mesh).energy(&x).unwrap();
+    assert_eq!(creased.bend, 0.0, "{creased:?}");
+    assert!(creased.crease > 0.0, "{creased:?}");
+}

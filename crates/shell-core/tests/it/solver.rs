@@ -339,13 +339,23 @@ fn pins_hold_bitwise() {
 /// Tip deflection and shortening (over L) of a strip clamped by two rows of vertices and
 /// bent by its own weight with w = qL³/(D b) = 1, for `n` elements along L.
 fn cantilever(n: usize) -> (f64, f64) {
-    let mat = Material::preset("kami").unwrap();
+    cantilever_with(
+        n,
+        shell_core::BendingModel::Hinge,
+        Material::preset("kami").unwrap(),
+    )
+}
+
+/// Tip deflection and shortening over L of a strip of `mat` under self-weight, w = 1 for
+/// the plate's D, clamped over one element and meshed with `n` elements along L.
+fn cantilever_with(n: usize, bending: shell_core::BendingModel, mat: Material) -> (f64, f64) {
     let g = 9.81;
     let l = (mat.bending_stiffness() / (mat.mass_per_area() * g)).cbrt();
     let h = l / n as f64;
     let mesh = sheet(l + h, l / 4.0, h);
     let opts = ModelOptions {
         gravity: Some(Vec3::new(0.0, 0.0, -g)),
+        bending,
         ..ModelOptions::default()
     };
     let mut model = ShellModel::new(&mesh, &mat, &opts).unwrap();
@@ -628,4 +638,30 @@ fn max_angle_step_splits_a_step_until_no_rest_angle_moves_more() {
     let mut bad = SolverParams::new(Integrator::BackwardEuler);
     bad.max_angle_step = Some(0.0);
     assert!(bad.validate().unwrap_err().contains("max_angle_step"));
+}
+
+/// The mid-edge model's cantilever of ν = 0 paper (no anticlastic curvature, so the plate's
+/// `D b` is the beam's `E t³ b / 12`) against the elastica of w = 1. Measured: +11.5 %,
+/// +6.8 %, +5.8 %, +4.7 % too soft at 8, 16, 24, 32 elements along L, converging at about
+/// first order (the average formulation on these meshes, with their rows along the bend:
+/// `energy::midedge`'s cylinder test); the 1 % the plate needs is not reached at 32.
+#[test]
+fn midedge_cantilever_converges_towards_the_plates_elastica() {
+    let (d_plate, _) = elastica(1.0);
+    let nu0 = Material::new(3.5e9, 0.0, 7e-5, 857.0).unwrap();
+    let err = |n: usize| {
+        let (d, _) = cantilever_with(n, shell_core::BendingModel::Midedge, nu0);
+        d / d_plate - 1.0
+    };
+    let (coarse, fine) = (err(8), err(16));
+    eprintln!(
+        "mid-edge cantilever, ν = 0: {:+.2} % at 8, {:+.2} % at 16 elements",
+        100.0 * coarse,
+        100.0 * fine
+    );
+    assert!(
+        fine.abs() < coarse.abs(),
+        "no convergence: {coarse:e} → {fine:e}"
+    );
+    assert!(fine.abs() < 0.08, "{:+.2} % at 16 elements", 100.0 * fine);
 }
