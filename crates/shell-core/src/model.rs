@@ -562,24 +562,28 @@ impl ShellModel {
                 sink.add(&verts, e, &ZEROS[..3 * verts.len()], None);
                 continue;
             }
-            let (e, g, h) = midedge_energy_derivatives(&f.rest, &self.plate, &q, &o);
+            let (e, g, h) = midedge_energy_derivatives(&f.rest, &self.plate, &q, &o, project);
             Self::check_energy(e, false, element())?;
             out.bend += e;
             // The rows of the vertices present, in `verts` order.
-            let rows: Vec<usize> = (0..6)
-                .filter(|&k| k < 3 || f.opposite[k - 3].is_some())
-                .flat_map(|k| 3 * k..3 * k + 3)
-                .collect();
+            let mut rows = [0usize; 18];
+            let mut nr = 0;
+            for k in (0..6).filter(|&k| k < 3 || f.opposite[k - 3].is_some()) {
+                for r in 3 * k..3 * k + 3 {
+                    rows[nr] = r;
+                    nr += 1;
+                }
+            }
+            let rows = &rows[..nr];
             grad.clear();
             grad.extend(rows.iter().map(|&r| g[r]));
             hess.clear();
             if hessian {
-                let m = rows.len();
-                let mut dense = nalgebra::DMatrix::from_fn(m, m, |a, b| h[(rows[a], rows[b])]);
-                if project {
-                    dense = project_psd_dense(dense);
-                }
-                hess.extend_from_slice(dense.as_slice());
+                // Column-major over the rows present.
+                hess.extend(
+                    rows.iter()
+                        .flat_map(|&b| rows.iter().map(move |&a| h[(a, b)])),
+                );
             }
             let derivs = Derivatives {
                 grad: &grad,
@@ -892,14 +896,4 @@ fn midedge_faces(
             })
         })
         .collect()
-}
-
-/// The nearest positive-semidefinite matrix (eigenvalues clamped at zero).
-fn project_psd_dense(h: nalgebra::DMatrix<f64>) -> nalgebra::DMatrix<f64> {
-    let eig = nalgebra::SymmetricEigen::new(h);
-    if eig.eigenvalues.iter().all(|&l| l >= 0.0) {
-        return eig.recompose();
-    }
-    let d = nalgebra::DMatrix::from_diagonal(&eig.eigenvalues.map(|l| l.max(0.0)));
-    &eig.eigenvectors * d * eig.eigenvectors.transpose()
 }

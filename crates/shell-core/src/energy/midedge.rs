@@ -26,13 +26,16 @@
 //! the material's own Poisson ratio (unlike the hinge, whose energy on near-equilateral
 //! meshes has a bending Poisson ratio of 1/3 whatever the material's).
 //!
-//! Derivatives: exact, by second-order dual numbers over the element's 18 coordinates
-//! (`q₀, q₁, q₂` and the three opposite vertices; a missing one has no coordinates that
-//! matter).
+//! Derivatives: exact, by the chain rule through the three entries (the energy is quadratic
+//! in them) with each entry's derivatives in closed form ([`midedge_energy_derivatives`]),
+//! over the element's 18 coordinates (`q₀, q₁, q₂` and the three opposite vertices; a
+//! missing one has no coordinates that matter); [`midedge_energy_derivatives_dual`]
+//! computes the same by dual numbers, as the tests' reference.
 
 use nalgebra::{Matrix2, SMatrix, SVector};
 use num_dual::{hessian, Dual2SVec64, DualNum};
 
+use crate::energy::{Mat12, Vec12};
 use crate::Vec3;
 
 /// How plain (non-crease) paper bends.
@@ -221,8 +224,148 @@ pub fn midedge_energy(
 }
 
 /// The energy with its gradient and Hessian over the 18 coordinates `(q₀, q₁, q₂, o₀, o₁,
-/// o₂)` (the rows of a missing opposite vertex are zero).
+/// o₂)` (the rows of a missing opposite vertex are zero), by the chain rule through the
+/// entries: the energy is quadratic in `(I₀, I₁, I₂)`, so
+/// `∇E = Σ ∂E/∂Iₖ ∇Iₖ` and `∇²E = Σ ∂²E/∂Iₖ∂Iₗ ∇Iₖ ∇Iₗᵀ + Σ ∂E/∂Iₖ ∇²Iₖ`, each entry's
+/// derivatives over its own four vertices (dual numbers over 12 coordinates). An entry of
+/// an edge without a neighbour is 0 whatever the positions (`wₖ` lies in the face).
+///
+/// `gauss_newton`: keep only the first sum, positive-semidefinite as the energy is a convex
+/// quadratic in the entries (the projected Hessian, as the hinges' Gauss–Newton part).
 pub fn midedge_energy_derivatives(
+    rest: &MidedgeRest,
+    c: &PlateConstants,
+    q: &[Vec3; 3],
+    o: &[Option<Vec3>; 3],
+    gauss_newton: bool,
+) -> (f64, Vec18, Mat18) {
+    let mut entry = [0.0; 3];
+    let mut d_entry: [Option<(Vec12, Mat12)>; 3] = [None, None, None];
+    for k in 0..3 {
+        if let Some(ok) = o[k] {
+            let (v, g, h) = entry_derivatives(q, ok, k);
+            entry[k] = v;
+            d_entry[k] = Some((g, h));
+        }
+    }
+    // D = II − ĪI, M = ā⁻¹ D, and the derivatives of E in the entries.
+    let a = rest.abar_inv;
+    let d = Matrix2::new(entry[0] + entry[1], entry[0], entry[0], entry[0] + entry[2]) - rest.b_bar;
+    let m = a * d;
+    let scale = c.thickness_cubed_12 * rest.area;
+    let energy = scale * (0.5 * c.alpha * m.trace().powi(2) + c.beta * (m * m).trace());
+    let basis = [
+        Matrix2::new(1.0, 1.0, 1.0, 1.0),
+        Matrix2::new(1.0, 0.0, 0.0, 0.0),
+        Matrix2::new(0.0, 0.0, 0.0, 1.0),
+    ];
+    let ae = basis.map(|e| a * e);
+    let f1: [f64; 3] = std::array::from_fn(|k| {
+        scale * (c.alpha * m.trace() * ae[k].trace() + 2.0 * c.beta * (m * ae[k]).trace())
+    });
+    let f2 = |k: usize, l: usize| {
+        scale * (c.alpha * ae[k].trace() * ae[l].trace() + 2.0 * c.beta * (ae[k] * ae[l]).trace())
+    };
+    // Entry k's four vertices in the element's 6 slots.
+    let slots = |k: usize| [k, (k + 1) % 3, (k + 2) % 3, 3 + k];
+    let mut grad = Vec18::zeros();
+    let mut hess = Mat18::zeros();
+    for k in 0..3 {
+        let Some((gk, hk)) = &d_entry[k] else {
+            continue;
+        };
+        let sk = slots(k);
+        for (lv, &gv) in sk.iter().enumerate() {
+            for r in 0..3 {
+                grad[3 * gv + r] += f1[k] * gk[3 * lv + r];
+            }
+            if gauss_newton {
+                continue;
+            }
+            for (lw, &gw) in sk.iter().enumerate() {
+                let mut block = hess.fixed_view_mut::<3, 3>(3 * gv, 3 * gw);
+                block += f1[k] * hk.fixed_view::<3, 3>(3 * lv, 3 * lw);
+            }
+        }
+        for (l, dl) in d_entry.iter().enumerate() {
+            let Some((gl, _)) = dl else { continue };
+            let sl = slots(l);
+            let fkl = f2(k, l);
+            for (lv, &gv) in sk.iter().enumerate() {
+                for (lw, &gw) in sl.iter().enumerate() {
+                    let outer = gk.fixed_rows::<3>(3 * lv) * gl.fixed_rows::<3>(3 * lw).transpose();
+                    let mut block = hess.fixed_view_mut::<3, 3>(3 * gv, 3 * gw);
+                    block += fkl * outer;
+                }
+            }
+        }
+    }
+    (energy, grad, hess)
+}
+
+/// Entry `Iₖ` of the edge opposite `qₖ` with neighbour vertex `o`, with its gradient and
+/// Hessian over `(qₖ, q_{k+1}, q_{k+2}, o)` =: `(p, a, b, o)`, in closed form.
+///
+/// `I = w·m̂`, `w = a + b − 2p`, `m = (a − p) × (b − p) + (a − b) × (o − b)`, `m̂ = m/ℓ`,
+/// `ℓ = |m|`. With `P = (1 − m̂m̂ᵀ)/ℓ` (so `dm̂ = P dm`) and the Jacobians `J_w`, `J_m`:
+/// `∇I = J_wᵀ m̂ + J_mᵀ P w`, and
+/// `∇²I = J_wᵀ P J_m + J_mᵀ P J_w + J_mᵀ Q J_m + Σ_c (Pw)_c ∇²m_c`,
+/// `Q = −[(Pw) m̂ᵀ + m̂ (Pw)ᵀ + (m̂·w) P]/ℓ` the derivative of `Pw` in `m`; each cross
+/// product `u × v` of `m` contributes `∂(u × v)/∂u = −[v]×`, `∂/∂v = [u]×`, and to
+/// `λ·∇²(u × v)` the blocks `−[λ]×` (u, v) and `[λ]×` (v, u).
+fn entry_derivatives(q: &[Vec3; 3], o: Vec3, k: usize) -> (f64, Vec12, Mat12) {
+    use nalgebra::Matrix3;
+    let (p, a, b) = (q[k], q[(k + 1) % 3], q[(k + 2) % 3]);
+    // The two cross products of m: (u, v) and the vertices (index, sign) each is made of.
+    type Terms = [(usize, f64); 2];
+    let crosses: [(Vec3, Terms, Vec3, Terms); 2] = [
+        (a - p, [(1, 1.0), (0, -1.0)], b - p, [(2, 1.0), (0, -1.0)]),
+        (a - b, [(1, 1.0), (2, -1.0)], o - b, [(3, 1.0), (2, -1.0)]),
+    ];
+    let m: Vec3 = crosses.iter().map(|(u, _, v, _)| u.cross(v)).sum();
+    let w = a + b - 2.0 * p;
+    let l = m.norm();
+    let mh = m / l;
+    let value = w.dot(&mh);
+    let mut jw = SMatrix::<f64, 3, 12>::zeros();
+    for (vert, s) in [(0, -2.0), (1, 1.0), (2, 1.0)] {
+        jw.fixed_view_mut::<3, 3>(0, 3 * vert)
+            .copy_from(&(s * Matrix3::identity()));
+    }
+    let mut jm = SMatrix::<f64, 3, 12>::zeros();
+    for (u, tu, v, tv) in &crosses {
+        for &(vert, s) in tu {
+            let mut blk = jm.fixed_view_mut::<3, 3>(0, 3 * vert);
+            blk -= s * v.cross_matrix();
+        }
+        for &(vert, s) in tv {
+            let mut blk = jm.fixed_view_mut::<3, 3>(0, 3 * vert);
+            blk += s * u.cross_matrix();
+        }
+    }
+    let proj = (Matrix3::identity() - mh * mh.transpose()) / l;
+    let pw = proj * w;
+    let grad = jw.transpose() * mh + jm.transpose() * pw;
+    let q_m = -(pw * mh.transpose() + mh * pw.transpose() + mh.dot(&w) * proj) / l;
+    let cross_w = jw.transpose() * proj * jm;
+    let mut hess = cross_w + cross_w.transpose() + jm.transpose() * q_m * jm;
+    let lam = pw.cross_matrix();
+    for (_, tu, _, tv) in &crosses {
+        for &(i, si) in tu {
+            for &(j, tj) in tv {
+                let mut uv = hess.fixed_view_mut::<3, 3>(3 * i, 3 * j);
+                uv -= (si * tj) * lam;
+                let mut vu = hess.fixed_view_mut::<3, 3>(3 * j, 3 * i);
+                vu += (si * tj) * lam;
+            }
+        }
+    }
+    (value, grad, hess)
+}
+
+/// [`midedge_energy_derivatives`] by dual numbers over all 18 coordinates at once: the
+/// reference the chain rule is tested against.
+pub fn midedge_energy_derivatives_dual(
     rest: &MidedgeRest,
     c: &PlateConstants,
     q: &[Vec3; 3],
