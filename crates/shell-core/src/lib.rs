@@ -27,6 +27,7 @@ mod clamp;
 mod constraints;
 pub mod contact;
 mod diagnostics;
+mod dual;
 pub mod energy;
 mod error;
 pub mod integrate;

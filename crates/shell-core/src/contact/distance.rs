@@ -14,6 +14,7 @@
 
 use num_dual::{hessian, Dual2SVec64, DualNum};
 
+use crate::dual::V3;
 use crate::energy::{Mat12, Vec12};
 use crate::Vec3;
 
@@ -146,37 +147,6 @@ pub fn edge_edge_type(a0: &Vec3, a1: &Vec3, b0: &Vec3, b1: &Vec3) -> DistanceTyp
         (None, Some(j)) => PointEdge(j, 0, 1),
         (Some(i), None) => PointEdge(i, 2, 3),
         (None, None) => LineLine,
-    }
-}
-
-/// A 3-vector of any dual-number scalar (the few operations the kernels need).
-#[derive(Clone, Copy)]
-struct V3<S> {
-    x: S,
-    y: S,
-    z: S,
-}
-
-impl<S: DualNum<Primitive = f64> + Copy> V3<S> {
-    fn sub(self, o: V3<S>) -> V3<S> {
-        V3 {
-            x: self.x - o.x,
-            y: self.y - o.y,
-            z: self.z - o.z,
-        }
-    }
-    fn dot(self, o: V3<S>) -> S {
-        self.x * o.x + self.y * o.y + self.z * o.z
-    }
-    fn cross(self, o: V3<S>) -> V3<S> {
-        V3 {
-            x: self.y * o.z - self.z * o.y,
-            y: self.z * o.x - self.x * o.z,
-            z: self.x * o.y - self.y * o.x,
-        }
-    }
-    fn norm2(self) -> S {
-        self.dot(self)
     }
 }
 

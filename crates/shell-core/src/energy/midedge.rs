@@ -35,6 +35,7 @@
 use nalgebra::{Matrix2, SMatrix, SVector};
 use num_dual::{hessian, Dual2SVec64, DualNum};
 
+use crate::dual::V3;
 use crate::energy::{Mat12, Vec12};
 use crate::Vec3;
 
@@ -120,47 +121,6 @@ impl PlateConstants {
     }
 }
 
-#[derive(Clone, Copy)]
-struct V3<S> {
-    x: S,
-    y: S,
-    z: S,
-}
-
-impl<S: DualNum<Primitive = f64> + Copy> V3<S> {
-    fn add(self, o: V3<S>) -> V3<S> {
-        V3 {
-            x: self.x + o.x,
-            y: self.y + o.y,
-            z: self.z + o.z,
-        }
-    }
-    fn sub(self, o: V3<S>) -> V3<S> {
-        V3 {
-            x: self.x - o.x,
-            y: self.y - o.y,
-            z: self.z - o.z,
-        }
-    }
-    fn scale(self, s: f64) -> V3<S> {
-        V3 {
-            x: self.x * s,
-            y: self.y * s,
-            z: self.z * s,
-        }
-    }
-    fn dot(self, o: V3<S>) -> S {
-        self.x * o.x + self.y * o.y + self.z * o.z
-    }
-    fn cross(self, o: V3<S>) -> V3<S> {
-        V3 {
-            x: self.y * o.z - self.z * o.y,
-            y: self.z * o.x - self.x * o.z,
-            z: self.x * o.y - self.y * o.x,
-        }
-    }
-}
-
 /// The entries `(I₀, I₁, I₂)` of the face `q` with opposite vertices `o` (`None`: the
 /// edge bends as a boundary). The neighbour across the edge opposite `qᵢ` is the face
 /// `(q_{i+2}, q_{i+1}, oᵢ)`: the shared edge reversed, as in a consistently oriented mesh.
@@ -198,18 +158,10 @@ fn energy_of<S: DualNum<Primitive = f64> + Copy>(
     (tr * tr * (0.5 * c.alpha) + tr_m2 * c.beta) * (c.thickness_cubed_12 * rest.area)
 }
 
-fn lift<S: DualNum<Primitive = f64> + Copy>(v: &Vec3) -> V3<S> {
-    V3 {
-        x: S::from(v.x),
-        y: S::from(v.y),
-        z: S::from(v.z),
-    }
-}
-
 /// The second fundamental form `II` of the face `q` with opposite vertices `o`, in its
 /// barycentric basis.
 pub fn second_fundamental_form(q: &[Vec3; 3], o: &[Option<Vec3>; 3]) -> Matrix2<f64> {
-    let [i0, i1, i2] = entries::<f64>(q.map(|v| lift(&v)), o.map(|v| v.map(|v| lift(&v))));
+    let [i0, i1, i2] = entries::<f64>(q.map(|v| V3::lift(&v)), o.map(|v| v.map(|v| V3::lift(&v))));
     Matrix2::new(i0 + i1, i0, i0, i0 + i2)
 }
 
@@ -220,7 +172,12 @@ pub fn midedge_energy(
     q: &[Vec3; 3],
     o: &[Option<Vec3>; 3],
 ) -> f64 {
-    energy_of::<f64>(rest, c, q.map(|v| lift(&v)), o.map(|v| v.map(|v| lift(&v))))
+    energy_of::<f64>(
+        rest,
+        c,
+        q.map(|v| V3::lift(&v)),
+        o.map(|v| v.map(|v| V3::lift(&v))),
+    )
 }
 
 /// The energy with its gradient and Hessian over the 18 coordinates `(q₀, q₁, q₂, o₀, o₁,
