@@ -387,3 +387,68 @@ fn a_quasi_static_cantilever_solves_from_flat_under_its_whole_weight() {
         );
     }
 }
+
+/// Doubly curved plates, `z = (κₓ x² + κᵧ y²)/2` around the middle of a printer-paper
+/// square (ν = 0.3) on 1 mm edges: the faces within 5 mm of the middle against the plate's
+/// `(t³/12)[α/2 (κₓ + κᵧ)² + β (κₓ² + κᵧ²)]` per area, which couples the two curvatures
+/// through the material's Poisson ratio (a sphere, a saddle, and κᵧ = −ν κₓ, the plate's
+/// anticlastic state). Measured 0.3–0.7 % low (the paraboloid's curvature falls off away
+/// from its apex).
+#[test]
+fn doubly_curved_plates_couple_their_curvatures_through_the_poisson_ratio() {
+    let material = Material::preset("printer-paper").unwrap();
+    let c = PlateConstants::of(&material);
+    let (w, h, edge) = (0.04, 0.04, 0.001);
+    let mesh = Mesh::rectangle(w, h, Resolution::EdgeLength(edge)).unwrap();
+    let flat: Vec<Vec3> = mesh
+        .uvs()
+        .iter()
+        .map(|p| Vec3::new(p[0], p[1], 0.0))
+        .collect();
+    let nu = material.poisson_ratio();
+    for (kx, ky) in [(20.0, 20.0), (20.0, -20.0), (20.0, -20.0 * nu), (20.0, 0.0)] {
+        let x: Vec<Vec3> = mesh
+            .uvs()
+            .iter()
+            .map(|p| {
+                let (u, v) = (p[0] - w / 2.0, p[1] - h / 2.0);
+                Vec3::new(p[0], p[1], 0.5 * (kx * u * u + ky * v * v))
+            })
+            .collect();
+        let (mut energy, mut area) = (0.0, 0.0);
+        for f in mesh.faces() {
+            let verts = mesh.face_vertices(f).map(|v| v.idx());
+            let centre = (flat[verts[0]] + flat[verts[1]] + flat[verts[2]]) / 3.0;
+            if (centre.x - w / 2.0).abs() > 0.005 || (centre.y - h / 2.0).abs() > 0.005 {
+                continue;
+            }
+            let opposite: [Option<usize>; 3] = std::array::from_fn(|i| {
+                let (a, b) = (verts[(i + 1) % 3], verts[(i + 2) % 3]);
+                let he = mesh
+                    .face_halfedges(f)
+                    .into_iter()
+                    .find(|&he| (mesh.origin(he).idx(), mesh.head(he).idx()) == (a, b))?;
+                mesh.face_of(he.twin())?;
+                Some(mesh.origin(mesh.next(mesh.next(he.twin()))).idx())
+            });
+            let rest = MidedgeRest::new(verts.map(|v| flat[v]), Matrix2::zeros()).unwrap();
+            energy += midedge_energy(
+                &rest,
+                &c,
+                &verts.map(|v| x[v]),
+                &opposite.map(|o| o.map(|v| x[v])),
+            );
+            area += rest.area;
+        }
+        let plate = c.thickness_cubed_12
+            * (0.5 * c.alpha * (kx + ky).powi(2) + c.beta * (kx * kx + ky * ky))
+            * area;
+        let err = energy / plate - 1.0;
+        eprintln!("κ = ({kx}, {ky}): {:+.3} % off the plate", 100.0 * err);
+        assert!(
+            err.abs() < 0.01,
+            "κ = ({kx}, {ky}): {:+.3} % off the plate",
+            100.0 * err
+        );
+    }
+}
