@@ -24,7 +24,7 @@
 //! `α = Eν/(1 − ν²)`, `β = E/(2(1 + ν))`. For a uniform curvature `κ` along a unit direction
 //! the density is `(t³/12)(α/2 + β) κ² = (D/2) κ²`, `D = E t³/(12(1 − ν²))`: the plate, with
 //! the material's own Poisson ratio (unlike the hinge, whose energy on near-equilateral
-//! meshes has a bending Poisson ratio of 1/3 whatever the material's).
+//! meshes has a bending Poisson ratio set by the mesh, not the material).
 //!
 //! Derivatives: exact, by the chain rule through the three entries (the energy is quadratic
 //! in them) with each entry's derivatives in closed form ([`midedge_energy_derivatives`]),
