@@ -678,6 +678,25 @@ impl Sheet {
         self.pin_impl(py, points, segment, region, true)
     }
 
+    /// Pins `vertices` at `positions` ((K, 3) float64, metres), or moves their targets there:
+    /// each travels to its target over the next step (a prescribed motion; with contact, a
+    /// move that would take the sheet through itself fails the step).
+    fn pin_at(&mut self, vertices: Vec<usize>, positions: &Bound<'_, PyAny>) -> PyResult<()> {
+        let rows = float_rows::<3>(positions, "positions", Some(vertices.len()))?;
+        let n = self.sim.mesh().n_vertices();
+        if let Some(v) = vertices.iter().find(|&&v| v >= n) {
+            return Err(value_error(format!(
+                "vertex {v} out of range (the sheet has {n})"
+            )));
+        }
+        for (&v, p) in vertices.iter().zip(rows) {
+            self.sim
+                .pin_at(v, Vec3::from(p))
+                .map_err(|e| sim_error(&e))?;
+        }
+        Ok(())
+    }
+
     /// Releases pinned vertices selected as `pin` selects them. Returns how many vertices
     /// were selected.
     #[pyo3(signature = (points=None, *, segment=None, region=None))]

@@ -65,6 +65,21 @@ def test_fold_creases_folds_a_sequence_by_fold_id() -> None:
         sheet.fold_creases([0], [10.0], angle=10.0)
 
 
+def test_pins_move_to_their_targets_over_the_next_step() -> None:
+    sheet = Sheet.rectangle(0.1, 0.05, "kami", 0.01, integrator="quasi-static", dt=0.1)
+    sheet.pin(region=((0.0, 0.0), (0.0, 0.05)))
+    right = np.flatnonzero(sheet.material_coords[:, 0] > 0.1 - 1e-9)
+    target = sheet.positions[right] + np.array([0.0, 0.0, 0.01])
+    sheet.pin_at(right.tolist(), target)
+    sheet.step()
+    np.testing.assert_array_equal(sheet.positions[right], target)
+    assert sheet.pinned[right].all()
+    with pytest.raises(ValueError, match="out of range"):
+        sheet.pin_at([10_000], np.zeros((1, 3)))
+    with pytest.raises(ValueError, match="positions"):
+        sheet.pin_at([0, 1], np.zeros((1, 3)))
+
+
 def test_midedge_bending_is_an_option_of_the_sheet() -> None:
     hinge = Sheet.rectangle(0.05, 0.03, "kami", 0.01)
     midedge = Sheet.rectangle(0.05, 0.03, "kami", 0.01, bending="midedge")

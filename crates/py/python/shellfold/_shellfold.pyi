@@ -155,6 +155,7 @@ class Sheet:
         segment: Optional[Tuple[_Point, _Point]] = None,
         region: Optional[Tuple[_Point, _Point]] = None,
     ) -> int: ...
+    def pin_at(self, vertices: Sequence[int], positions: _ArrayLike) -> None: ...
     def unpin(
         self,
         points: Union[_Point, Iterable[_Point], None] = None,
