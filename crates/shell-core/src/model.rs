@@ -553,8 +553,7 @@ impl ShellModel {
                 verts: f.verts,
             };
             verts.clear();
-            verts.extend_from_slice(&f.verts);
-            verts.extend(f.opposite.iter().flatten());
+            verts.extend(f.vertices());
             if eval == Eval::Energy {
                 let e = midedge_energy(&f.rest, &self.plate, &q, &o);
                 Self::check_energy(e, false, element())?;
@@ -668,14 +667,12 @@ impl ShellModel {
         self.face_verts
             .iter()
             .map(move |f| pad(f))
-            .chain(self.midedge.iter().map(move |f| {
-                let v: Vec<usize> = f
-                    .verts
-                    .iter()
-                    .chain(f.opposite.iter().flatten())
-                    .copied()
-                    .collect();
-                pad(&v)
+            .chain(self.midedge.iter().map(|f| {
+                let mut e = [usize::MAX; 6];
+                for (slot, v) in e.iter_mut().zip(f.vertices()) {
+                    *slot = v;
+                }
+                e
             }))
             .chain(
                 self.hinge_verts
@@ -861,6 +858,16 @@ struct MidedgeFace {
     /// creases (which bend through their own springs).
     opposite: [Option<usize>; 3],
     rest: MidedgeRest,
+}
+
+impl MidedgeFace {
+    /// The element's vertices: the face's, then the opposite ones present.
+    fn vertices(&self) -> impl Iterator<Item = usize> + '_ {
+        self.verts
+            .iter()
+            .chain(self.opposite.iter().flatten())
+            .copied()
+    }
 }
 
 /// The mid-edge elements of every face, flat at rest.

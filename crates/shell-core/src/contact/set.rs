@@ -325,10 +325,11 @@ impl ContactSet {
                 let v = self.pair_vertices(pair);
                 let xs = v.map(|i| x0[i]);
                 let (ty, mollifier) = self.region(pair, &v, &xs);
-                let Some(pe) = pair_energy(&self.law, ty, mollifier, &xs, false, false) else {
+                let gap = squared_distance(ty, &xs).sqrt() - self.law.thickness();
+                if gap >= self.law.range() {
                     continue;
-                };
-                let push = -self.law.scalar(pe.gap).1;
+                }
+                let push = -self.law.scalar(gap).1;
                 let m = mollifier.map_or(1.0, |m| m.value(edge_cross_squared(&xs)));
                 if push.is_finite() && push * m > 0.0 {
                     pairs.push(FrictionPair::lag(v, ty, &xs, m * push, self.mu));
@@ -337,16 +338,6 @@ impl ContactSet {
         }
         self.friction = pairs;
         self.times.barrier += t0.elapsed().as_secs_f64();
-    }
-
-    /// Forgets the lagged friction pairs.
-    pub fn clear_friction(&mut self) {
-        self.friction.clear();
-    }
-
-    /// The lagged friction pairs.
-    pub fn friction_pairs(&self) -> &[FrictionPair] {
-        &self.friction
     }
 
     /// The distance region and (edge–edge) mollifier of a pair at `xs`.

@@ -137,6 +137,37 @@ fn midedge_derivatives_match_finite_differences() {
     eprintln!("mid-edge derivatives: worst relative error {worst:.2e}");
 }
 
+/// One face's mid-edge energy at `x` (rest `flat`), its rest area, and whether all three of
+/// its edges have a neighbour. The opposite vertices are found here from the halfedges,
+/// independently of the model's own construction.
+fn face_bending(
+    mesh: &Mesh,
+    c: &PlateConstants,
+    flat: &[Vec3],
+    x: &[Vec3],
+    f: fold_mesh::FaceId,
+) -> (f64, f64, bool) {
+    let verts = mesh.face_vertices(f).map(|v| v.idx());
+    // The vertex across the edge opposite vertex i, if that edge has a second face.
+    let opposite: [Option<usize>; 3] = std::array::from_fn(|i| {
+        let (a, b) = (verts[(i + 1) % 3], verts[(i + 2) % 3]);
+        let he = mesh
+            .face_halfedges(f)
+            .into_iter()
+            .find(|&he| (mesh.origin(he).idx(), mesh.head(he).idx()) == (a, b))?;
+        mesh.face_of(he.twin())?;
+        Some(mesh.origin(mesh.next(mesh.next(he.twin()))).idx())
+    });
+    let rest = MidedgeRest::new(verts.map(|v| flat[v]), Matrix2::zeros()).unwrap();
+    let e = midedge_energy(
+        &rest,
+        c,
+        &verts.map(|v| x[v]),
+        &opposite.map(|o| o.map(|v| x[v])),
+    );
+    (e, rest.area, opposite.iter().all(Option::is_some))
+}
+
 /// The energy of a rectangle wrapped on a cylinder of curvature `kappa` against the plate,
 /// as relative errors `(faces with three neighbours, whole sheet)`: the interior faces'
 /// energy against `(D/2) κ² A` over their rest area, and the sheet's against the same over
@@ -163,29 +194,11 @@ fn cylinder_errors(along: bool, edge: f64) -> (f64, f64) {
     let x: Vec<Vec3> = mesh.uvs().iter().map(|&p| wrap(p)).collect();
     let (mut total, mut interior, mut interior_area) = (0.0, 0.0, 0.0);
     for f in mesh.faces() {
-        let verts = mesh.face_vertices(f).map(|v| v.idx());
-        // The vertex across the edge opposite vertex i, if that edge has a second face.
-        let opposite: [Option<usize>; 3] = std::array::from_fn(|i| {
-            let (a, b) = (verts[(i + 1) % 3], verts[(i + 2) % 3]);
-            let he = mesh
-                .face_halfedges(f)
-                .into_iter()
-                .find(|&he| (mesh.origin(he).idx(), mesh.head(he).idx()) == (a, b))?;
-            let twin = he.twin();
-            mesh.face_of(twin)?;
-            Some(mesh.origin(mesh.next(mesh.next(twin))).idx())
-        });
-        let rest = MidedgeRest::new(verts.map(|v| flat[v]), Matrix2::zeros()).unwrap();
-        let e = midedge_energy(
-            &rest,
-            &c,
-            &verts.map(|v| x[v]),
-            &opposite.map(|o| o.map(|v| x[v])),
-        );
+        let (e, area, interior_face) = face_bending(&mesh, &c, &flat, &x, f);
         total += e;
-        if opposite.iter().all(Option::is_some) {
+        if interior_face {
             interior += e;
-            interior_area += rest.area;
+            interior_area += area;
         }
     }
     let density = 0.5 * material.bending_stiffness() * kappa * kappa;
@@ -422,23 +435,9 @@ fn doubly_curved_plates_couple_their_curvatures_through_the_poisson_ratio() {
             if (centre.x - w / 2.0).abs() > 0.005 || (centre.y - h / 2.0).abs() > 0.005 {
                 continue;
             }
-            let opposite: [Option<usize>; 3] = std::array::from_fn(|i| {
-                let (a, b) = (verts[(i + 1) % 3], verts[(i + 2) % 3]);
-                let he = mesh
-                    .face_halfedges(f)
-                    .into_iter()
-                    .find(|&he| (mesh.origin(he).idx(), mesh.head(he).idx()) == (a, b))?;
-                mesh.face_of(he.twin())?;
-                Some(mesh.origin(mesh.next(mesh.next(he.twin()))).idx())
-            });
-            let rest = MidedgeRest::new(verts.map(|v| flat[v]), Matrix2::zeros()).unwrap();
-            energy += midedge_energy(
-                &rest,
-                &c,
-                &verts.map(|v| x[v]),
-                &opposite.map(|o| o.map(|v| x[v])),
-            );
-            area += rest.area;
+            let (e, a, _) = face_bending(&mesh, &c, &flat, &x, f);
+            energy += e;
+            area += a;
         }
         let plate = c.thickness_cubed_12
             * (0.5 * c.alpha * (kx + ky).powi(2) + c.beta * (kx * kx + ky * ky))
