@@ -4,7 +4,8 @@
 //! Commands: `run` (fold a script: MCAP recording, OBJ and FOLD of the result, PNG images),
 //! `render` (a recorded frame as PNG), `check` (parse a script and cut its creases),
 //! `crease` (a script's flat crease pattern as FOLD and as a diagram), `inspect` (read a
-//! FOLD crease pattern and report it) and `sheet` (a triangulated sheet as FOLD).
+//! FOLD crease pattern and report it), `sheet` (a triangulated sheet as FOLD) and `view` (the
+//! interactive window, [`window`]).
 //!
 //! Modules: [`render`] draws folded sheets and crease diagrams with wgpu, into images or a
 //! window's texture; [`picture`] turns a simulation or a recording into what it draws;
@@ -22,6 +23,7 @@ pub mod picture;
 pub mod record;
 pub mod render;
 pub mod view;
+pub mod window;
 
 use std::ffi::OsString;
 use std::io::Write;
@@ -62,6 +64,9 @@ pub enum Command {
     Run(commands::run::Args),
     /// Write a triangulated rectangular sheet as a FOLD file.
     Sheet(commands::sheet::Args),
+    /// Fold interactively in a window (a script, a crease pattern, a recording to play
+    /// back, or a blank sheet); what is done is saved as a fold script.
+    View(commands::view::Args),
 }
 
 /// A failure with the exit status it maps to.
@@ -105,6 +110,7 @@ where
         Command::Render(a) => commands::render::run(a, out).map(|()| 0),
         Command::Run(a) => commands::run::run(a, out, err),
         Command::Sheet(a) => commands::sheet::run(a, out).map(|()| 0),
+        Command::View(a) => commands::view::run(a, out),
     };
     match res {
         Ok(code) => code,

@@ -79,6 +79,16 @@ impl Frame {
         )
     }
 
+    /// Vertex positions.
+    pub fn positions(&self) -> &[[f64; 3]] {
+        &self.positions
+    }
+
+    /// Triangles (vertex indices).
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+
     /// The renderer's view of the frame.
     pub fn scene(&self) -> Scene<'_> {
         Scene {

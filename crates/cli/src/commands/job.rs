@@ -93,16 +93,17 @@ pub(crate) fn stem_of(input: &Path) -> String {
         .map_or_else(|| "fold".to_string(), |s| s.to_string_lossy().into_owned())
 }
 
-/// The simulated time a script asks for at most (settles may stop earlier).
-fn planned_time(steps: &[Step]) -> f64 {
+/// The simulated time a script asks for at most (settles may stop earlier), at time step
+/// `dt`.
+fn planned_time(steps: &[Step], dt: f64) -> f64 {
     steps
         .iter()
         .map(|s| match s {
             Step::Fold(f) => f.duration,
             Step::FoldAll(f) => f.duration,
             Step::FoldCreases(f) => f.duration,
-            Step::Settle(s) => s.duration,
-            Step::Pin(_) | Step::Unpin(_) => 0.0,
+            Step::Settle(s) => s.steps.map_or(s.duration, |n| n as f64 * dt),
+            Step::Pin(_) | Step::Unpin(_) | Step::AddVertex(_) => 0.0,
         })
         .sum()
 }
@@ -115,6 +116,7 @@ fn op_name(s: &Step) -> &'static str {
         Step::Pin(_) => "pin",
         Step::Unpin(_) => "unpin",
         Step::Settle(_) => "settle",
+        Step::AddVertex(_) => "add-vertex",
     }
 }
 
@@ -170,7 +172,7 @@ pub(crate) fn run_job(
         Ok(r) => r,
         Err(e) => return bad(outcome, e, t0),
     };
-    let planned = planned_time(&script.steps);
+    let planned = planned_time(&script.steps, script.solver.dt);
     bar.set_length((planned * 1000.0).round().max(1.0) as u64);
     bar.set_prefix(stem.clone());
     let mut rec_err: Option<String> = None;

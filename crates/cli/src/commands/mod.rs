@@ -9,6 +9,7 @@ mod job;
 pub mod render;
 pub mod run;
 pub mod sheet;
+pub mod view;
 
 use std::path::Path;
 

@@ -10,7 +10,9 @@
 
 pub mod messages;
 mod schema;
+mod read;
 mod writer;
 
 pub use schema::descriptor_set;
+pub use read::{Recorded, RecordedFrame};
 pub use writer::Recorder;

@@ -30,7 +30,7 @@ mod scene;
 mod style;
 mod target;
 
-pub use camera::{Camera, Projection};
+pub use camera::{Camera, Framing, Projection, Projector, Ray};
 pub use error::RenderError;
 pub use output::{encode_png, save_png, write_animation};
 pub use renderer::{Renderer, ViewTarget};

@@ -122,8 +122,15 @@ pub(crate) fn prepare_scene(
     let ends = || scene.lines.iter().flat_map(|l| [l.a, l.b]);
     check_finite("line end", ends())?;
 
-    let (c, radius) = bounds(corners().chain(ends()));
-    let frame = camera.frame(radius)?;
+    let (model_c, model_r) = bounds(corners().chain(ends()));
+    let (c, radius, depth) = match camera.framing {
+        Some(f) => (f.center, f.radius, norm(sub(model_c, f.center)) + model_r),
+        None => (model_c, model_r, model_r),
+    };
+    if !is_finite(c) {
+        return Err(RenderError::InvalidCamera("framing centre is not finite".into()));
+    }
+    let frame = camera.frame(radius, depth)?;
     let at = |q: V3| to_f32(sub(q, c));
 
     let normals = corner_normals(p, scene.triangles, scene.sharp);

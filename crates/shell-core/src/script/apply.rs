@@ -76,41 +76,170 @@ pub fn apply(
     sim: &mut Simulation,
     mut on_event: impl FnMut(&Simulation, ScriptEvent) -> ControlFlow<()>,
 ) -> Result<(), (usize, SimError)> {
-    let (w, h) = (script.paper.width, script.paper.height);
-    let dt = script.solver.dt;
-    for (k, st) in script.steps.iter().enumerate() {
+    for k in 0..script.steps.len() {
         let fail = |e: SimError| (k, e);
         let mut event = |sim: &Simulation, e: ScriptEvent| match on_event(sim, e) {
             ControlFlow::Continue(()) => Ok(()),
             ControlFlow::Break(()) => Err(SimError::Interrupted),
         };
         event(sim, ScriptEvent::Begin(k)).map_err(fail)?;
-        match st {
-            Step::Fold(f) => {
-                cut_fold(sim, f, w, h).map_err(fail)?;
-                event(sim, ScriptEvent::Surgery).map_err(fail)?;
-                run_for(sim, dt, f.duration, false, &mut event).map_err(fail)?;
-            }
-            Step::FoldAll(f) => {
-                sim.fold_pattern(f.percent / 100.0, f.duration, f.ramp, param_of(f.tan))
-                    .map_err(fail)?;
-                run_for(sim, dt, f.duration, false, &mut event).map_err(fail)?;
-            }
-            Step::FoldCreases(f) => {
-                let angles = f.crease_angles().map_err(SimError::Invalid).map_err(fail)?;
-                let folds: Vec<FoldId> = f.folds.iter().map(|&i| FoldId(i)).collect();
-                sim.fold_creases(&folds, &angles, f.duration, f.ramp, param_of(f.tan))
-                    .map_err(fail)?;
-                run_for(sim, dt, f.duration, false, &mut event).map_err(fail)?;
-            }
-            Step::Pin(p) => pin(sim, p, w, h, true).map_err(fail)?,
-            Step::Unpin(p) => pin(sim, p, w, h, false).map_err(fail)?,
-            Step::Settle(s) => {
-                run_for(sim, dt, s.duration, s.until_rest, &mut event).map_err(fail)?;
-            }
+        let mut run = begin_step(script, k, sim).map_err(fail)?;
+        if run.surgery {
+            event(sim, ScriptEvent::Surgery).map_err(fail)?;
+        }
+        while let Some(d) = run.advance(sim).map_err(fail)? {
+            event(sim, ScriptEvent::Stepped(&d)).map_err(fail)?;
         }
     }
     Ok(())
+}
+
+/// Begins step `k` of `script` on `sim`: does what takes no time (cutting a fold's creases,
+/// scheduling ramps, pins, new vertices) and returns the time steps that follow, for the
+/// caller to take with [`StepRun::advance`]. [`apply`] is this for every step in turn; the
+/// interactive window drives the same calls with pauses between time steps, so what it
+/// shows is what `shellfold run` computes.
+///
+/// # Errors
+/// [`SimError`] for a step that cannot begin (a crease that cannot be cut, a point off the
+/// sheet, an index out of range).
+pub fn begin_step(script: &Script, k: usize, sim: &mut Simulation) -> Result<StepRun, SimError> {
+    let (w, h) = (script.paper.width, script.paper.height);
+    let dt = script.solver.dt;
+    let st = script
+        .steps
+        .get(k)
+        .ok_or_else(|| SimError::Invalid(format!("the script has no step {k}")))?;
+    Ok(match st {
+        Step::Fold(f) => {
+            cut_fold(sim, f, w, h)?;
+            StepRun {
+                surgery: true,
+                ..StepRun::for_duration(dt, f.duration, false)
+            }
+        }
+        Step::FoldAll(f) => {
+            sim.fold_pattern(f.percent / 100.0, f.duration, f.ramp, param_of(f.tan))?;
+            StepRun::for_duration(dt, f.duration, false)
+        }
+        Step::FoldCreases(f) => {
+            let angles = f.crease_angles().map_err(SimError::Invalid)?;
+            let folds: Vec<FoldId> = f.folds.iter().map(|&i| FoldId(i)).collect();
+            sim.fold_creases(&folds, &angles, f.duration, f.ramp, param_of(f.tan))?;
+            StepRun::for_duration(dt, f.duration, false)
+        }
+        Step::Pin(p) => {
+            pin(sim, p, w, h, true)?;
+            StepRun::none()
+        }
+        Step::Unpin(p) => {
+            pin(sim, p, w, h, false)?;
+            StepRun::none()
+        }
+        Step::AddVertex(a) => {
+            for q in &a.at {
+                sim.add_vertex(resolve(q, w, h).map_err(SimError::Invalid)?)?;
+            }
+            StepRun {
+                surgery: true,
+                ..StepRun::none()
+            }
+        }
+        Step::Settle(s) => match s.steps {
+            Some(n) => StepRun::steps(dt, n),
+            None => StepRun::for_duration(dt, s.duration, s.until_rest),
+        },
+    })
+}
+
+/// The time steps of one script step, taken one at a time by [`StepRun::advance`].
+#[derive(Clone, Debug)]
+pub struct StepRun {
+    /// The step changed the mesh's topology as it began.
+    pub surgery: bool,
+    dt: f64,
+    /// Simulated time still to run (for a duration).
+    left: f64,
+    /// The tolerance below which `left` counts as nothing.
+    eps: f64,
+    /// Steps still to take (for a count of steps).
+    count: Option<u64>,
+    until_rest: bool,
+    done: bool,
+}
+
+impl StepRun {
+    /// No time steps.
+    fn none() -> StepRun {
+        StepRun {
+            surgery: false,
+            dt: 0.0,
+            left: 0.0,
+            eps: 0.0,
+            count: None,
+            until_rest: false,
+            done: true,
+        }
+    }
+
+    /// Steps for `duration` at `dt`, the last shorter so that exactly `duration` passes;
+    /// with `until_rest`, stopping early at equilibrium.
+    pub fn for_duration(dt: f64, duration: f64, until_rest: bool) -> StepRun {
+        StepRun {
+            dt,
+            left: duration,
+            eps: 1e-12 * dt.max(duration),
+            until_rest,
+            done: false,
+            ..StepRun::none()
+        }
+    }
+
+    /// Exactly `n` steps of `dt`.
+    pub fn steps(dt: f64, n: u64) -> StepRun {
+        StepRun {
+            dt,
+            count: Some(n),
+            done: n == 0,
+            ..StepRun::none()
+        }
+    }
+
+    /// Whether every step has been taken (or equilibrium reached).
+    pub fn is_done(&self) -> bool {
+        self.done || self.count.is_none() && self.left <= self.eps
+    }
+
+    /// Whether the run stopped early at equilibrium.
+    pub fn at_rest(&self) -> bool {
+        self.done && self.until_rest
+    }
+
+    /// Takes the next time step and returns its diagnostics; `None` once done.
+    ///
+    /// # Errors
+    /// The step's [`SimError`] (the simulation keeps its last good state).
+    pub fn advance(&mut self, sim: &mut Simulation) -> Result<Option<StepDiagnostics>, SimError> {
+        if self.is_done() {
+            return Ok(None);
+        }
+        let h = match self.count {
+            Some(_) => self.dt,
+            None => self.dt.min(self.left),
+        };
+        let d = sim.step(h)?;
+        match &mut self.count {
+            Some(n) => {
+                *n -= 1;
+                self.done = *n == 0;
+            }
+            None => {
+                self.left -= h;
+                self.done = self.until_rest && sim.is_settled(&d);
+            }
+        }
+        Ok(Some(d))
+    }
 }
 
 fn param_of(tan: bool) -> AngleParam {
@@ -175,17 +304,11 @@ pub fn run_for(
     until_rest: bool,
     on_event: &mut impl FnMut(&Simulation, ScriptEvent) -> Result<(), SimError>,
 ) -> Result<bool, SimError> {
-    let mut left = duration;
-    while left > 1e-12 * dt.max(duration) {
-        let h = dt.min(left);
-        let d = sim.step(h)?;
+    let mut run = StepRun::for_duration(dt, duration, until_rest);
+    while let Some(d) = run.advance(sim)? {
         on_event(sim, ScriptEvent::Stepped(&d))?;
-        left -= h;
-        if until_rest && sim.is_settled(&d) {
-            return Ok(true);
-        }
     }
-    Ok(false)
+    Ok(run.at_rest())
 }
 
 fn pin(sim: &mut Simulation, p: &PinSpec, w: f64, h: f64, on: bool) -> Result<(), SimError> {

@@ -260,6 +260,19 @@ fn check_step(st: &Step, w: f64, h: f64) -> Result<(), String> {
             if !(s.duration.is_finite() && s.duration > 0.0) {
                 return Err(format!("settle duration {} s must be positive", s.duration));
             }
+            if s.steps.is_some() && s.until_rest {
+                return Err("settle with `steps` runs exactly that many steps: \
+                            set until_rest = false"
+                    .into());
+            }
+        }
+        Step::AddVertex(a) => {
+            if a.at.is_empty() {
+                return Err("add-vertex needs at least one point in `at`".into());
+            }
+            for q in &a.at {
+                resolve(q, w, h)?;
+            }
         }
     }
     Ok(())

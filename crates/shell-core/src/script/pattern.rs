@@ -171,6 +171,7 @@ pub fn pattern_script(
             .chain([Step::Settle(SettleStep {
                 duration: run.settle,
                 until_rest: true,
+                steps: None,
             })])
             .collect(),
         view: Default::default(),

@@ -44,7 +44,7 @@ pub struct PaperSpec {
     pub material: MaterialSpec,
     /// Triangulation. Default: [`default_edge_length`] (the shorter side / 20, or / 30 with
     /// gravity).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "MeshSpec::is_default")]
     pub mesh: MeshSpec,
     /// Gravity along −z (9.81 m/s²). Default off.
     #[serde(default)]
@@ -108,6 +108,13 @@ pub enum MeshSpec {
         /// Edge length in metres.
         edge_length: f64,
     },
+}
+
+impl MeshSpec {
+    /// Whether this is the default triangulation (written as no `mesh` key).
+    pub fn is_default(&self) -> bool {
+        matches!(self, MeshSpec::Default)
+    }
 }
 
 /// Solver choice.
@@ -257,6 +264,17 @@ pub enum Step {
     FoldAll(FoldAllStep),
     /// Fold chosen creases (by fold id) to chosen angles: one step of a folding sequence.
     FoldCreases(FoldCreasesStep),
+    /// Make material points vertices (nothing else changes).
+    AddVertex(AddVertexStep),
+}
+
+/// `op = "add-vertex"`: each point becomes a vertex of the mesh (splitting the edge or face it
+/// lies on; a point at a vertex changes nothing). The shape is carried over unchanged.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct AddVertexStep {
+    /// The points.
+    pub at: Vec<Point>,
 }
 
 /// `op = "fold-creases"`: the creases of the folds named ramp together to their angles (a
@@ -450,8 +468,8 @@ pub struct RegionSpec {
     pub max: [f64; 2],
 }
 
-/// `op = "settle"`: until equilibrium (at most `duration`), or exactly `duration` with
-/// `until_rest = false`.
+/// `op = "settle"`: until equilibrium (at most `duration`), exactly `duration` with
+/// `until_rest = false`, or exactly `steps` time steps of the solver's dt.
 #[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct SettleStep {
@@ -461,6 +479,11 @@ pub struct SettleStep {
     /// Stop at equilibrium. Default true.
     #[serde(default = "default_true")]
     pub until_rest: bool,
+    /// Exactly this many time steps of dt, instead of `duration` (`until_rest` must then be
+    /// false). The interactive window records free running this way: a count of steps is
+    /// exact, where a duration summed from steps may differ from n·dt in its last bit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steps: Option<u64>,
 }
 
 fn default_settle() -> f64 {

@@ -1,0 +1,169 @@
+//! `shellfold view [INPUT]`: the interactive window on a fold script, a crease pattern
+//! (FOLD or SVG), a recording (MCAP, played back) or a blank sheet.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use shell_core::script::{build, load_input, parse_script, PatternRun, Script};
+use shell_core::SimError;
+
+use crate::record::Recorded;
+use crate::render::Camera;
+use crate::view::{read_view, ViewSpec};
+use crate::window::app::{self, Options};
+use crate::window::playback::Playback;
+use crate::window::replay::Replay;
+use crate::window::session::{FreshSheet, Session};
+use crate::window::snapshot::Snapshot;
+use crate::window::source::Source;
+use crate::window::trackball::Trackball;
+use crate::window::ui::View;
+use crate::CliError;
+
+/// Arguments of `view`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A fold script, a crease pattern (.fold, .svg) or a recording (.mcap); none: a blank
+    /// sheet of `--width` × `--height`.
+    pub input: Option<PathBuf>,
+    /// Blank sheet: width in metres.
+    #[arg(long, default_value_t = 0.15)]
+    pub width: f64,
+    /// Blank sheet: height in metres.
+    #[arg(long, default_value_t = 0.15)]
+    pub height: f64,
+    /// Blank sheet: the material preset (as `[paper] material` in scripts).
+    #[arg(long, default_value = "kami")]
+    pub material: String,
+    /// Where Save writes the script; it is also written there when the window closes.
+    #[arg(long)]
+    pub save: Option<PathBuf>,
+    /// Write the final state as FOLD (crease pattern and folded frame) when the window closes.
+    #[arg(long, value_name = "FILE.fold")]
+    pub export: Option<PathBuf>,
+    /// Replay timed input events from this file instead of a person's (see docs).
+    #[arg(long, value_name = "EVENTS.toml")]
+    pub replay: Option<PathBuf>,
+    /// Print frame times and the fold latency when the window closes.
+    #[arg(long)]
+    pub stats: bool,
+}
+
+fn blank_script(args: &Args) -> Result<Script, CliError> {
+    let text = format!(
+        "[paper]\nwidth = {:?}\nheight = {:?}\nmaterial = {:?}\n",
+        args.width, args.height, args.material
+    );
+    parse_script(&text, "the blank sheet (--width, --height, --material)")
+        .map_err(|e| CliError::bad_input(e.to_string()))
+}
+
+fn script_session(script: Script) -> Result<Session, CliError> {
+    let base = script.clone();
+    let fresh: FreshSheet = Box::new(move || build(&base));
+    Session::new(script, fresh).map_err(|e| CliError::bad_input(e.to_string()))
+}
+
+fn pattern_session(path: &Path) -> Result<Session, CliError> {
+    let input = load_input(path, &PatternRun::default()).map_err(CliError::bad_input)?;
+    let path = path.to_path_buf();
+    let fresh: FreshSheet = Box::new(move || {
+        load_input(&path, &PatternRun::default())
+            .map(|i| i.sim)
+            .map_err(SimError::Invalid)
+    });
+    Session::new(input.script, fresh).map_err(|e| CliError::bad_input(e.to_string()))
+}
+
+/// The content and the look of the window for `args`.
+fn open(args: &Args) -> Result<(Source, ViewSpec, String), CliError> {
+    let Some(path) = &args.input else {
+        let s = script_session(blank_script(args)?)?;
+        return Ok((Source::Idle(Box::new(s)), ViewSpec::default(), "blank sheet".into()));
+    };
+    let name = path.display().to_string();
+    let ext = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    if ext.as_deref() == Some("mcap") {
+        let rec = Recorded::read(path).map_err(CliError::bad_input)?;
+        let view = rec.view.clone();
+        return Ok((Source::Playback(Playback::new(rec)), view, name));
+    }
+    if shell_core::script::is_pattern(path) {
+        if args.save.is_some() {
+            return Err(CliError::bad_input(format!(
+                "{name}: --save: a crease pattern's session cannot be saved as a fold script \
+                 (scripts describe rectangular sheets); open a script or a blank sheet"
+            )));
+        }
+        let s = pattern_session(path)?;
+        return Ok((Source::Idle(Box::new(s)), ViewSpec::default(), name));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
+    let script = parse_script(&text, &name).map_err(|e| CliError::bad_input(e.to_string()))?;
+    let json = name.to_ascii_lowercase().ends_with(".json");
+    let view = read_view(&script.view, &text, &name, json).map_err(CliError::bad_input)?;
+    let s = script_session(script)?;
+    Ok((Source::Idle(Box::new(s)), view, name))
+}
+
+/// The sphere around the sheet's points: the bounding box's centre and the farthest point.
+fn bounding_sphere(snap: &Snapshot) -> ([f64; 3], f64) {
+    let p = snap.frame.positions();
+    let mut lo = [f64::INFINITY; 3];
+    let mut hi = [f64::NEG_INFINITY; 3];
+    for q in p {
+        for k in 0..3 {
+            lo[k] = lo[k].min(q[k]);
+            hi[k] = hi[k].max(q[k]);
+        }
+    }
+    let c = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
+    let r = p
+        .iter()
+        .map(|q| ((q[0] - c[0]).powi(2) + (q[1] - c[1]).powi(2) + (q[2] - c[2]).powi(2)).sqrt())
+        .fold(0.0, f64::max);
+    if c.iter().all(|v| v.is_finite()) {
+        (c, r)
+    } else {
+        ([0.0; 3], 1.0)
+    }
+}
+
+/// Runs `view`: returns when the window closes.
+///
+/// # Errors
+/// Bad input for an unreadable input or replay file; [`crate::EXIT_NO_IMAGES`] without a
+/// display or adapter.
+pub fn run(args: &Args, out: &mut dyn Write) -> Result<u8, CliError> {
+    let replay = args
+        .replay
+        .as_deref()
+        .map(Replay::read)
+        .transpose()
+        .map_err(CliError::bad_input)?;
+    let (source, spec, name) = open(args)?;
+    let (center, radius) = bounding_sphere(&source.published().snapshot);
+    let camera = Camera {
+        margin: 0.1,
+        ..spec.camera()
+    };
+    let opts = Options {
+        title: format!("shellfold view — {name}"),
+        style: spec.style(),
+        view: View::new(Trackball::new(camera, center, radius)),
+        replay,
+        save: args.save.clone(),
+        export: args.export.clone(),
+        stats: args.stats,
+    };
+    let code = app::run(source, opts)?;
+    if let Some(p) = &args.save {
+        let _ = writeln!(out, "wrote {}", p.display());
+    }
+    if let Some(p) = &args.export {
+        let _ = writeln!(out, "wrote {}", p.display());
+    }
+    Ok(code)
+}
