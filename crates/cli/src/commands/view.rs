@@ -79,7 +79,11 @@ fn pattern_session(path: &Path) -> Result<Session, CliError> {
 fn open(args: &Args) -> Result<(Source, ViewSpec, String), CliError> {
     let Some(path) = &args.input else {
         let s = script_session(blank_script(args)?)?;
-        return Ok((Source::Idle(Box::new(s)), ViewSpec::default(), "blank sheet".into()));
+        return Ok((
+            Source::Idle(Box::new(s)),
+            ViewSpec::default(),
+            "blank sheet".into(),
+        ));
     };
     let name = path.display().to_string();
     let ext = path
@@ -100,7 +104,8 @@ fn open(args: &Args) -> Result<(Source, ViewSpec, String), CliError> {
         let s = pattern_session(path)?;
         return Ok((Source::Idle(Box::new(s)), ViewSpec::default(), name));
     }
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| CliError::bad_input(format!("{name}: {e}")))?;
     let script = parse_script(&text, &name).map_err(|e| CliError::bad_input(e.to_string()))?;
     let json = name.to_ascii_lowercase().ends_with(".json");
     let view = read_view(&script.view, &text, &name, json).map_err(CliError::bad_input)?;

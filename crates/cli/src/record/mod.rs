@@ -9,10 +9,10 @@
 //! Metadata record with the script and the program version.
 
 pub mod messages;
-mod schema;
 mod read;
+mod schema;
 mod writer;
 
-pub use schema::descriptor_set;
 pub use read::{Recorded, RecordedFrame};
+pub use schema::descriptor_set;
 pub use writer::Recorder;

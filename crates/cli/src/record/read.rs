@@ -77,14 +77,15 @@ impl Recorded {
                         .map_err(|e| format!("{name}: /sim/topology: {e}"))?;
                     topologies.insert(t.topology_version, t);
                 }
-                "/sim/state" => states.push(
-                    State::decode(&*m.data).map_err(|e| format!("{name}: /sim/state: {e}"))?,
-                ),
+                "/sim/state" => states
+                    .push(State::decode(&*m.data).map_err(|e| format!("{name}: /sim/state: {e}"))?),
                 _ => {}
             }
         }
         if states.is_empty() {
-            return Err(format!("{name}: no /sim/state messages: not a shellfold recording"));
+            return Err(format!(
+                "{name}: no /sim/state messages: not a shellfold recording"
+            ));
         }
         Ok(Recorded {
             states,
@@ -110,12 +111,15 @@ impl Recorded {
     /// A message when its topology is missing or does not match its positions.
     pub fn frame(&self, k: usize) -> Result<RecordedFrame, String> {
         let state = self.states.get(k).ok_or_else(|| format!("no frame {k}"))?;
-        let t = self.topologies.get(&state.topology_version).ok_or_else(|| {
-            format!(
-                "the frame at t = {} s uses topology {}, which the recording lacks",
-                state.time, state.topology_version
-            )
-        })?;
+        let t = self
+            .topologies
+            .get(&state.topology_version)
+            .ok_or_else(|| {
+                format!(
+                    "the frame at t = {} s uses topology {}, which the recording lacks",
+                    state.time, state.topology_version
+                )
+            })?;
         let n = state.positions.len() / 3;
         let edges: Vec<[u32; 2]> = t.edges.chunks_exact(2).map(|e| [e[0], e[1]]).collect();
         let kinds: Vec<char> = t.edge_kinds.chars().collect();
@@ -124,7 +128,11 @@ impl Recorded {
             .chunks_exact(3)
             .map(|v| [v[0], v[1], v[2]])
             .collect();
-        let uv: Vec<[f64; 2]> = t.material_coords.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+        let uv: Vec<[f64; 2]> = t
+            .material_coords
+            .chunks_exact(2)
+            .map(|c| [c[0], c[1]])
+            .collect();
         if triangles.iter().flatten().any(|&v| v as usize >= n) || edges.len() != kinds.len() {
             return Err(format!(
                 "topology {} does not match its state ({n} positions)",

@@ -196,12 +196,7 @@ impl Camera {
                 } else {
                     (r, r / aspect)
                 };
-                let proj = orthographic(
-                    half_w,
-                    half_h,
-                    dist - 1.01 * reach,
-                    dist + 1.01 * reach,
-                );
+                let proj = orthographic(half_w, half_h, dist - 1.01 * reach, dist + 1.01 * reach);
                 Ok(Frame {
                     view,
                     proj,
@@ -244,7 +239,9 @@ impl Camera {
             RenderError::InvalidCamera("a projector needs a camera with a framing".into())
         })?;
         if !is_finite(f.center) {
-            return Err(RenderError::InvalidCamera("framing centre is not finite".into()));
+            return Err(RenderError::InvalidCamera(
+                "framing centre is not finite".into(),
+            ));
         }
         Ok(Projector {
             frame: self.frame(f.radius, f.radius)?,
@@ -302,7 +299,10 @@ impl Projector {
             (vx * self.frame.proj[0][0], vy * self.frame.proj[1][1])
         };
         Some((
-            [0.5 * (nx + 1.0) * self.width, 0.5 * (1.0 - ny) * self.height],
+            [
+                0.5 * (nx + 1.0) * self.width,
+                0.5 * (1.0 - ny) * self.height,
+            ],
             -vz,
         ))
     }

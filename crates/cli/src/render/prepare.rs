@@ -128,7 +128,9 @@ pub(crate) fn prepare_scene(
         None => (model_c, model_r, model_r),
     };
     if !is_finite(c) {
-        return Err(RenderError::InvalidCamera("framing centre is not finite".into()));
+        return Err(RenderError::InvalidCamera(
+            "framing centre is not finite".into(),
+        ));
     }
     let frame = camera.frame(radius, depth)?;
     let at = |q: V3| to_f32(sub(q, c));

@@ -81,9 +81,11 @@ struct App {
 /// [`EXIT_NO_IMAGES`] without a display or a graphics adapter; [`EXIT_FAILED`] when saving
 /// fails or the device fails.
 pub fn run(source: Source, opts: Options) -> Result<u8, CliError> {
-    let event_loop = EventLoop::<Wake>::with_user_event()
-        .build()
-        .map_err(|e| no_window(format!("no display to open a window on ({e}): set DISPLAY, or run under Xvfb")))?;
+    let event_loop = EventLoop::<Wake>::with_user_event().build().map_err(|e| {
+        no_window(format!(
+            "no display to open a window on ({e}): set DISPLAY, or run under Xvfb"
+        ))
+    })?;
     let replay = opts.replay.clone().map(|r| ReplayState {
         events: r.events.into_iter(),
         current: None,
@@ -141,7 +143,8 @@ impl App {
                 .map_err(|e| no_window(format!("cannot open a window: {e}")))?,
         );
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-        desc.backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::GL);
+        desc.backends =
+            wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::GL);
         desc.flags = wgpu::InstanceFlags::from_build_config().with_env();
         let instance = wgpu::Instance::new(desc);
         let surface = instance
@@ -169,8 +172,18 @@ impl App {
             .formats
             .iter()
             .copied()
-            .find(|f| matches!(f, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm))
-            .ok_or_else(|| no_window(format!("the window offers no plain 8-bit format ({:?})", caps.formats)))?;
+            .find(|f| {
+                matches!(
+                    f,
+                    wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm
+                )
+            })
+            .ok_or_else(|| {
+                no_window(format!(
+                    "the window offers no plain 8-bit format ({:?})",
+                    caps.formats
+                ))
+            })?;
         let size = window.inner_size();
         let mut config = surface
             .get_default_config(&adapter, size.width.max(1), size.height.max(1))
@@ -209,7 +222,10 @@ impl App {
     }
 
     fn published(&self) -> Published {
-        self.source.as_ref().map(Source::published).unwrap_or_default()
+        self.source
+            .as_ref()
+            .map(Source::published)
+            .unwrap_or_default()
     }
 
     fn send(&mut self, c: Command) {
@@ -304,11 +320,23 @@ impl App {
             .save
             .as_ref()
             .and_then(|p| p.file_name())
-            .map_or("shellfold-view.toml".to_string(), |n| n.to_string_lossy().into_owned());
+            .map_or("shellfold-view.toml".to_string(), |n| {
+                n.to_string_lossy().into_owned()
+            });
         let view = &mut self.opts.view;
-        let mut out = g.egui.run_pass(raw, |ctx| actions.extend(view.ui(ctx, &published, &save_name)));
-        g.egui_state.handle_platform_output(&g.window, std::mem::take(&mut out.platform_output));
-        let drawn = draw(g, &self.opts.style, &self.opts.view, &snap, &out, screenshot.as_deref());
+        let mut out = g.egui.run_pass(raw, |ctx| {
+            actions.extend(view.ui(ctx, &published, &save_name))
+        });
+        g.egui_state
+            .handle_platform_output(&g.window, std::mem::take(&mut out.platform_output));
+        let drawn = draw(
+            g,
+            &self.opts.style,
+            &self.opts.view,
+            &snap,
+            &out,
+            screenshot.as_deref(),
+        );
         for r in [&mut g.egui_renderer, &mut g.capture_renderer] {
             for id in &out.textures_delta.free {
                 r.free_texture(id);
@@ -320,7 +348,8 @@ impl App {
             self.close(el);
             return;
         }
-        self.stats.frame(started.elapsed(), &snap, published.running);
+        self.stats
+            .frame(started.elapsed(), &snap, published.running);
         for a in actions {
             match a {
                 Action::Worker(c) => {
@@ -330,7 +359,11 @@ impl App {
                     self.send(c);
                 }
                 Action::Save => {
-                    let path = self.opts.save.clone().unwrap_or_else(|| PathBuf::from("shellfold-view.toml"));
+                    let path = self
+                        .opts
+                        .save
+                        .clone()
+                        .unwrap_or_else(|| PathBuf::from("shellfold-view.toml"));
                     self.opts.view.status = match self.source.as_ref().map(|s| s.save(&path)) {
                         Some(Ok(())) => format!("saved {}", path.display()),
                         Some(Err(e)) => e,
@@ -399,7 +432,14 @@ fn draw(
         g.renderer
             .render_to(&scene, style, camera, &target)
             .map_err(|e| e.to_string())?;
-        paint_egui(&mut g.capture_renderer, &device, &queue, &cap.view, &jobs, &screen);
+        paint_egui(
+            &mut g.capture_renderer,
+            &device,
+            &queue,
+            &cap.view,
+            &jobs,
+            &screen,
+        );
         let img = cap.read(&device, &queue).map_err(|e| e.to_string())?;
         crate::render::save_png(&img, path).map_err(|e| e.to_string())?;
     }
@@ -411,7 +451,9 @@ fn draw(
         }
         _ => return Ok(()),
     };
-    let tex_view = frame.texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let tex_view = frame
+        .texture
+        .create_view(&wgpu::TextureViewDescriptor::default());
     let target = ViewTarget {
         view: &tex_view,
         format: g.config.format,
@@ -421,7 +463,14 @@ fn draw(
     g.renderer
         .render_to(&scene, style, camera, &target)
         .map_err(|e| e.to_string())?;
-    paint_egui(&mut g.egui_renderer, &device, &queue, &tex_view, &jobs, &screen);
+    paint_egui(
+        &mut g.egui_renderer,
+        &device,
+        &queue,
+        &tex_view,
+        &jobs,
+        &screen,
+    );
     g.window.pre_present_notify();
     queue.present(frame);
     Ok(())
@@ -435,7 +484,9 @@ fn paint_egui(
     jobs: &[egui::ClippedPrimitive],
     screen: &egui_wgpu::ScreenDescriptor,
 ) {
-    let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("egui") });
+    let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+        label: Some("egui"),
+    });
     let extra = r.update_buffers(device, queue, &mut enc, jobs, screen);
     {
         let pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -478,7 +529,9 @@ fn key_of(k: &Key) -> Option<AppKey> {
         Key::Character(s) => {
             let mut c = s.chars();
             match (c.next(), c.next()) {
-                (Some(l), None) if l.is_ascii_alphabetic() => Some(AppKey::Letter(l.to_ascii_lowercase())),
+                (Some(l), None) if l.is_ascii_alphabetic() => {
+                    Some(AppKey::Letter(l.to_ascii_lowercase()))
+                }
                 _ => None,
             }
         }
@@ -529,13 +582,17 @@ impl ApplicationHandler<Wake> for App {
                     g.config.width = size.width.max(1);
                     g.config.height = size.height.max(1);
                     g.surface.configure(g.renderer.device(), &g.config);
-                    self.opts.view.trackball.resize(g.config.width, g.config.height);
+                    self.opts
+                        .view
+                        .trackball
+                        .resize(g.config.width, g.config.height);
                     g.window.request_redraw();
                 }
             }
             WindowEvent::RedrawRequested => {
                 self.frame(el);
-                if self.replay.is_some() {
+                let playing = self.published().timeline.is_some() && self.published().running;
+                if self.replay.is_some() || playing {
                     if let Some(g) = &self.gfx {
                         g.window.request_redraw();
                     }
@@ -554,7 +611,9 @@ impl ApplicationHandler<Wake> for App {
         let consumed = g.egui_state.on_window_event(&g.window, &event).consumed;
         g.window.request_redraw();
         let input = match &event {
-            WindowEvent::CursorMoved { position, .. } => Some(Input::Moved([position.x, position.y])),
+            WindowEvent::CursorMoved { position, .. } => {
+                Some(Input::Moved([position.x, position.y]))
+            }
             WindowEvent::MouseInput { state, button, .. } => button_of(*button).map(|button| {
                 let at = self.opts.view.cursor().unwrap_or([0.0, 0.0]);
                 Input::Button {
@@ -572,20 +631,29 @@ impl ApplicationHandler<Wake> for App {
                 let at = self.opts.view.cursor().unwrap_or([0.0, 0.0]);
                 Some(Input::Wheel { at, lines })
             }
-            WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Pressed && !consumed => {
+            WindowEvent::KeyboardInput { event, .. }
+                if event.state == ElementState::Pressed && !consumed =>
+            {
                 key_of(&event.logical_key).map(Input::Key)
             }
             _ => None,
         };
         if let Some(i) = input {
             let snap = Arc::clone(&self.published().snapshot);
-            let keyboard_free = !self.gfx.as_ref().is_some_and(|g| g.egui.egui_wants_keyboard_input());
+            let keyboard_free = !self
+                .gfx
+                .as_ref()
+                .is_some_and(|g| g.egui.egui_wants_keyboard_input());
             let actions = self.opts.view.input(&i, &snap, keyboard_free);
             for a in actions {
                 match a {
                     Action::Worker(c) => self.send(c),
                     Action::Save => {
-                        let path = self.opts.save.clone().unwrap_or_else(|| PathBuf::from("shellfold-view.toml"));
+                        let path = self
+                            .opts
+                            .save
+                            .clone()
+                            .unwrap_or_else(|| PathBuf::from("shellfold-view.toml"));
                         self.opts.view.status = match self.source.as_ref().map(|s| s.save(&path)) {
                             Some(Ok(())) => format!("saved {}", path.display()),
                             Some(Err(e)) => e,

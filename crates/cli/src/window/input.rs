@@ -117,7 +117,9 @@ pub fn inputs_of(e: &ReplayEvent) -> Vec<Input> {
             let n = (*steps).max(1);
             for k in 1..=n {
                 let t = f64::from(k) / f64::from(n);
-                v.push(Input::Moved([0, 1].map(|i| from[i] + t * (to[i] - from[i]))));
+                v.push(Input::Moved(
+                    [0, 1].map(|i| from[i] + t * (to[i] - from[i])),
+                ));
             }
             v.push(press(false, *to));
             v
@@ -147,7 +149,10 @@ fn egui_button(b: Button) -> egui::PointerButton {
 }
 
 fn pos(p: [f64; 2], points_per_pixel: f32) -> egui::Pos2 {
-    egui::pos2(p[0] as f32 * points_per_pixel, p[1] as f32 * points_per_pixel)
+    egui::pos2(
+        p[0] as f32 * points_per_pixel,
+        p[1] as f32 * points_per_pixel,
+    )
 }
 
 /// The egui events of a replayed input (`points_per_pixel`: 1 / egui's pixels per point).

@@ -83,12 +83,17 @@ impl Picker {
         uv: Vec<[f64; 2]>,
     ) -> Option<Picker> {
         let n = positions.len();
-        if triangles.is_empty() || uv.len() != n || triangles.iter().flatten().any(|&v| v as usize >= n)
+        if triangles.is_empty()
+            || uv.len() != n
+            || triangles.iter().flatten().any(|&v| v as usize >= n)
         {
             return None;
         }
-        let shape = TriMesh::new(positions.iter().map(|&p| vector(p)).collect(), triangles.clone())
-            .ok()?;
+        let shape = TriMesh::new(
+            positions.iter().map(|&p| vector(p)).collect(),
+            triangles.clone(),
+        )
+        .ok()?;
         Some(Picker {
             shape,
             positions,
@@ -101,21 +106,18 @@ impl Picker {
     pub fn pick(&self, projector: &Projector, x: f64, y: f64) -> Option<Pick> {
         let ray = projector.ray(x, y);
         let r = PRay::new(vector(ray.origin), vector(ray.dir));
-        let hit = self.shape.cast_local_ray_and_get_normal(&r, f64::MAX, false)?;
+        let hit = self
+            .shape
+            .cast_local_ray_and_get_normal(&r, f64::MAX, false)?;
         let face = hit.subshape as usize;
         let tri = *self.triangles.get(face)?;
-        let point = lerp(ray.origin, lerp(ray.origin, ray.dir, 1.0), hit.time_of_impact);
+        let point: [f64; 3] =
+            std::array::from_fn(|k| ray.origin[k] + hit.time_of_impact * ray.dir[k]);
         let corners = tri.map(|v| self.positions[v as usize]);
         let w = barycentric(point, corners);
         let material = [0, 1].map(|k| (0..3).map(|i| w[i] * self.uv[tri[i] as usize][k]).sum());
         let cursor = [x, y];
-        let drawn = tri.map(|v| projector.to_pixel(self.positions[v as usize]).map(|p| p.0));
-        let near_vertex = (0..3)
-            .filter_map(|i| drawn[i].map(|p| (i, (p[0] - x).hypot(p[1] - y))))
-            .filter(|&(_, d)| d <= VERTEX_PIXELS)
-            .min_by(|a, b| a.1.total_cmp(&b.1));
-        if let Some((i, _)) = near_vertex {
-            let v = tri[i];
+        if let Some(v) = self.vertex_near(projector, cursor, point, corners) {
             return Some(Pick {
                 hit: Hit::Vertex(v),
                 face,
@@ -123,6 +125,7 @@ impl Picker {
                 material: self.uv[v as usize],
             });
         }
+        let drawn = tri.map(|v| projector.to_pixel(self.positions[v as usize]).map(|p| p.0));
         let near_edge = (0..3)
             .filter_map(|i| {
                 let j = (i + 1) % 3;
@@ -147,6 +150,38 @@ impl Picker {
             material,
         })
     }
+}
+
+impl Picker {
+    /// The vertex drawn nearest `cursor` within [`VERTEX_PIXELS`] that is not hidden: no
+    /// farther from the eye than the hit `point` by more than the hit face's size (so a
+    /// vertex of the layer hit, or of the one beside it, and never one far behind).
+    fn vertex_near(
+        &self,
+        projector: &Projector,
+        cursor: [f64; 2],
+        point: [f64; 3],
+        corners: [[f64; 3]; 3],
+    ) -> Option<u32> {
+        let size = (0..3)
+            .map(|i| dist(corners[i], corners[(i + 1) % 3]))
+            .fold(0.0, f64::max);
+        let (_, hit_depth) = projector.to_pixel(point)?;
+        self.positions
+            .iter()
+            .enumerate()
+            .filter_map(|(v, &p)| {
+                let (q, depth) = projector.to_pixel(p)?;
+                let d = (q[0] - cursor[0]).hypot(q[1] - cursor[1]);
+                (d <= VERTEX_PIXELS && depth <= hit_depth + size).then_some((v as u32, d))
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(v, _)| v)
+    }
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
 }
 
 /// Barycentric weights of `p` (on the triangle's plane) for corners `c`.

@@ -63,7 +63,10 @@ impl Playback {
     }
 
     fn now(&self) -> (f64, bool) {
-        let mut c = self.clock.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let mut c = self
+            .clock
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         let (_, end) = self.span();
         if let Some(since) = c.playing_since {
             let t = c.time + since.elapsed().as_secs_f64();
@@ -83,7 +86,10 @@ impl Playback {
     pub fn published(&self) -> Published {
         let (time, playing) = self.now();
         let k = self.rec.index_at(time);
-        let mut cache = self.cache.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let mut cache = self
+            .cache
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         let snapshot = match &*cache {
             Some((i, s)) if *i == k => Arc::clone(s),
             _ => {
@@ -115,7 +121,10 @@ impl Playback {
     pub fn command(&self, c: Command) {
         let (time, playing) = self.now();
         let (start, end) = self.span();
-        let mut clock = self.clock.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
+        let mut clock = self
+            .clock
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
         match c {
             Command::Toggle => {
                 *clock = if playing {

@@ -103,8 +103,7 @@ impl Session {
     /// # Errors
     /// The step's error when it begins now; it is then taken back out of the script.
     pub fn push(&mut self, step: Step) -> Result<Option<Advanced>, SimError> {
-        if self.free_steps > 0 && self.running.is_none() && self.next == self.script.steps.len()
-        {
+        if self.free_steps > 0 && self.running.is_none() && self.next == self.script.steps.len() {
             let settle = self.free_settle();
             self.script.steps.push(settle);
             self.next += 1;

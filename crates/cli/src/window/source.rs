@@ -58,12 +58,16 @@ impl Source {
         }
     }
 
-    fn ask(&self, make: impl FnOnce(mpsc::Sender<Result<(), String>>) -> Command) -> Result<(), String> {
+    fn ask(
+        &self,
+        make: impl FnOnce(mpsc::Sender<Result<(), String>>) -> Command,
+    ) -> Result<(), String> {
         match self {
             Source::Live(w) => {
                 let (tx, rx) = mpsc::channel();
                 w.send(make(tx));
-                rx.recv().map_err(|_| "the simulation thread has stopped".to_string())?
+                rx.recv()
+                    .map_err(|_| "the simulation thread has stopped".to_string())?
             }
             Source::Playback(_) => Err("a recording has no script to save".into()),
             Source::Idle(_) | Source::Stopped => Err("nothing to save".into()),

@@ -67,7 +67,11 @@ impl FrameStats {
             self.triangles,
             summary("frame time while running", &self.running),
             summary("frame time while paused", &self.paused),
-            if lat.is_empty() { "no fold".into() } else { lat.join(", ") }
+            if lat.is_empty() {
+                "no fold".into()
+            } else {
+                lat.join(", ")
+            }
         )
     }
 }

@@ -14,6 +14,7 @@ use shell_core::Ramp;
 
 use super::input::{AppKey, Input};
 use super::pick::{Hit, Pick, Picker};
+use super::playback::Timeline;
 use super::replay::Button;
 use super::snapshot::Snapshot;
 use super::trackball::Trackball;
@@ -203,7 +204,11 @@ impl View {
                     segment: None,
                     region: None,
                 };
-                let step = if on { Step::Pin(spec) } else { Step::Unpin(spec) };
+                let step = if on {
+                    Step::Pin(spec)
+                } else {
+                    Step::Unpin(spec)
+                };
                 vec![Action::Worker(Command::Push(step))]
             }
             (Hit::Vertex(_), Some(Hit::Vertex(_))) => {
@@ -236,7 +241,12 @@ impl View {
     }
 
     /// One frame of the panel, the dialog and the marks over the sheet.
-    pub fn ui(&mut self, ctx: &egui::Context, published: &Published, save_name: &str) -> Vec<Action> {
+    pub fn ui(
+        &mut self,
+        ctx: &egui::Context,
+        published: &Published,
+        save_name: &str,
+    ) -> Vec<Action> {
         let mut actions = Vec::new();
         self.egui_rects.clear();
         let panel = egui::Window::new("shellfold")
@@ -253,7 +263,39 @@ impl View {
         actions
     }
 
-    fn panel(&mut self, ui: &mut egui::Ui, p: &Published, save_name: &str, actions: &mut Vec<Action>) {
+    fn timeline(ui: &mut egui::Ui, p: &Published, t: &Timeline, actions: &mut Vec<Action>) {
+        ui.label(format!(
+            "{}   t = {:.3} s of {:.3} s",
+            if p.running { "playing" } else { "paused" },
+            t.time,
+            t.end
+        ));
+        let mut time = t.time;
+        let slider = egui::Slider::new(&mut time, t.start..=t.end.max(t.start)).text("s");
+        if ui.add(slider).changed() {
+            actions.push(Action::Worker(Command::Seek(time)));
+        }
+        let play = if p.running {
+            "Pause (space)"
+        } else {
+            "Play (space)"
+        };
+        if ui.button(play).clicked() {
+            actions.push(Action::Worker(Command::Toggle));
+        }
+        ui.small("left drag: turn · shift+left: pan · middle drag, wheel: zoom");
+    }
+
+    fn panel(
+        &mut self,
+        ui: &mut egui::Ui,
+        p: &Published,
+        save_name: &str,
+        actions: &mut Vec<Action>,
+    ) {
+        if let Some(t) = &p.timeline {
+            return View::timeline(ui, p, t, actions);
+        }
         let s = &p.snapshot;
         ui.label(format!(
             "{}   t = {:.3} s",
@@ -264,9 +306,17 @@ impl View {
             "Newton {}   energy {:.4e} J   contacts {}",
             s.newton, s.energy, s.contacts
         ));
-        ui.label(format!("queued steps {}   pins {}", s.queued, s.pinned.len()));
+        ui.label(format!(
+            "queued steps {}   pins {}",
+            s.queued,
+            s.pinned.len()
+        ));
         ui.horizontal(|ui| {
-            let run = if p.running { "Pause (space)" } else { "Run (space)" };
+            let run = if p.running {
+                "Pause (space)"
+            } else {
+                "Run (space)"
+            };
             if ui.button(run).clicked() {
                 actions.push(Action::Worker(Command::Toggle));
             }
@@ -302,7 +352,11 @@ impl View {
         }
     }
 
-    fn fold_dialog(&mut self, ctx: &egui::Context, actions: &mut Vec<Action>) -> Option<egui::Rect> {
+    fn fold_dialog(
+        &mut self,
+        ctx: &egui::Context,
+        actions: &mut Vec<Action>,
+    ) -> Option<egui::Rect> {
         let d = self.dialog.as_mut()?;
         let mut close = false;
         let mut confirm = false;
@@ -372,7 +426,12 @@ impl View {
         let positions = snap.frame.positions();
         for &v in &snap.pinned {
             if let Some(q) = positions.get(v as usize).and_then(|&p| at(p)) {
-                painter.circle(q, 5.0, PIN_COLOR, egui::Stroke::new(1.0, egui::Color32::BLACK));
+                painter.circle(
+                    q,
+                    5.0,
+                    PIN_COLOR,
+                    egui::Stroke::new(1.0, egui::Color32::BLACK),
+                );
             }
         }
         if let Some(q) = self.selected.and_then(|s| at(s.point)) {
@@ -419,7 +478,11 @@ fn fold_step(d: &FoldDialog) -> Result<Step, String> {
 
 /// The line through `a` and `b` cut at the sheet's outline (its segments): the extreme
 /// points where it crosses the outline, or `a` and `b` when it crosses none.
-pub fn extend_to_outline(a: [f64; 2], b: [f64; 2], outline: &[[[f64; 2]; 2]]) -> ([f64; 2], [f64; 2]) {
+pub fn extend_to_outline(
+    a: [f64; 2],
+    b: [f64; 2],
+    outline: &[[[f64; 2]; 2]],
+) -> ([f64; 2], [f64; 2]) {
     let d = [b[0] - a[0], b[1] - a[1]];
     let cross = |u: [f64; 2], v: [f64; 2]| u[0] * v[1] - u[1] * v[0];
     let (mut lo, mut hi) = (0.0_f64, 1.0_f64);

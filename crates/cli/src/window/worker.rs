@@ -70,7 +70,15 @@ impl Worker {
         let state = Arc::clone(&shared);
         let thread = std::thread::Builder::new()
             .name("shellfold-sim".into())
-            .spawn(move || Loop { session, rx, shared: state, notify: Box::new(notify) }.run())
+            .spawn(move || {
+                Loop {
+                    session,
+                    rx,
+                    shared: state,
+                    notify: Box::new(notify),
+                }
+                .run()
+            })
             .ok();
         Worker {
             commands: tx,
@@ -157,13 +165,19 @@ impl Loop {
                         Ok(())
                     }
                     Command::Push(s) => self.session.push(s).map(|_| ()).map_err(|e| e.to_string()),
-                    Command::Undo => self.session.undo_fold().map(|_| ()).map_err(|e| e.to_string()),
+                    Command::Undo => self
+                        .session
+                        .undo_fold()
+                        .map(|_| ())
+                        .map_err(|e| e.to_string()),
                     Command::Save(path, reply) => {
-                        let _ = reply.send(super::save::write_script(&self.session.script(), &path));
+                        let _ =
+                            reply.send(super::save::write_script(&self.session.script(), &path));
                         Ok(())
                     }
                     Command::ExportFold(path, reply) => {
-                        let r = crate::export::write_fold(self.session.sim(), "shellfold view", &path);
+                        let r =
+                            crate::export::write_fold(self.session.sim(), "shellfold view", &path);
                         let _ = reply.send(r);
                         Ok(())
                     }
@@ -181,7 +195,11 @@ impl Loop {
                     }
                     Err(e) => {
                         running = false;
-                        self.publish(running, Some(format!("t = {:.4} s: {e}", self.session.time())), 0);
+                        self.publish(
+                            running,
+                            Some(format!("t = {:.4} s: {e}", self.session.time())),
+                            0,
+                        );
                     }
                 }
             }

@@ -4,3 +4,4 @@
 mod binary;
 mod render;
 mod view;
+mod window;
