@@ -8,13 +8,11 @@ use shell_core::script::{build, load_input, parse_script, PatternRun, Script};
 use shell_core::SimError;
 
 use crate::record::Recorded;
-use crate::render::Camera;
 use crate::view::{read_view, ViewSpec};
 use crate::window::app::{self, Options};
 use crate::window::playback::Playback;
-use crate::window::replay::Replay;
+use crate::window::replay::{Replay, DEFAULT_SIZE};
 use crate::window::session::{FreshSheet, Session};
-use crate::window::snapshot::Snapshot;
 use crate::window::source::Source;
 use crate::window::trackball::Trackball;
 use crate::window::ui::View;
@@ -44,9 +42,10 @@ pub struct Args {
     /// Replay timed input events from this file instead of a person's (see docs).
     #[arg(long, value_name = "EVENTS.toml")]
     pub replay: Option<PathBuf>,
-    /// Print frame times and the fold latency when the window closes.
-    #[arg(long)]
-    pub stats: bool,
+    /// Write frame times and the fold latency to this file (JSON) when the window closes,
+    /// and print them.
+    #[arg(long, value_name = "FILE.json")]
+    pub stats: Option<PathBuf>,
 }
 
 fn blank_script(args: &Args) -> Result<Script, CliError> {
@@ -113,29 +112,6 @@ fn open(args: &Args) -> Result<(Source, ViewSpec, String), CliError> {
     Ok((Source::Idle(Box::new(s)), view, name))
 }
 
-/// The sphere around the sheet's points: the bounding box's centre and the farthest point.
-fn bounding_sphere(snap: &Snapshot) -> ([f64; 3], f64) {
-    let p = snap.frame.positions();
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for q in p {
-        for k in 0..3 {
-            lo[k] = lo[k].min(q[k]);
-            hi[k] = hi[k].max(q[k]);
-        }
-    }
-    let c = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
-    let r = p
-        .iter()
-        .map(|q| ((q[0] - c[0]).powi(2) + (q[1] - c[1]).powi(2) + (q[2] - c[2]).powi(2)).sqrt())
-        .fold(0.0, f64::max);
-    if c.iter().all(|v| v.is_finite()) {
-        (c, r)
-    } else {
-        ([0.0; 3], 1.0)
-    }
-}
-
 /// Runs `view`: returns when the window closes.
 ///
 /// # Errors
@@ -149,19 +125,17 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<u8, CliError> {
         .transpose()
         .map_err(CliError::bad_input)?;
     let (source, spec, name) = open(args)?;
-    let (center, radius) = bounding_sphere(&source.published().snapshot);
-    let camera = Camera {
-        margin: 0.1,
-        ..spec.camera()
-    };
+    let size = replay.as_ref().and_then(|r| r.size).unwrap_or(DEFAULT_SIZE);
+    let snap = source.published().snapshot;
+    let trackball = Trackball::around(spec.camera(), snap.frame.positions(), size);
     let opts = Options {
         title: format!("shellfold view — {name}"),
         style: spec.style(),
-        view: View::new(Trackball::new(camera, center, radius)),
+        view: View::new(trackball),
         replay,
         save: args.save.clone(),
         export: args.export.clone(),
-        stats: args.stats,
+        stats: args.stats.clone(),
     };
     let code = app::run(source, opts)?;
     if let Some(p) = &args.save {

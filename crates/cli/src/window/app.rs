@@ -37,8 +37,8 @@ pub struct Options {
     pub save: Option<PathBuf>,
     /// Where the final state goes as FOLD on exit.
     pub export: Option<PathBuf>,
-    /// Print frame times and fold latency on exit.
-    pub stats: bool,
+    /// Write frame times and fold latency here (JSON) on exit, and print them.
+    pub stats: Option<PathBuf>,
 }
 
 /// The wake-up the worker sends after publishing.
@@ -104,8 +104,10 @@ pub fn run(source: Source, opts: Options) -> Result<u8, CliError> {
     event_loop
         .run_app(&mut app)
         .map_err(|e| no_window(format!("the window's event loop failed: {e}")))?;
-    if app.opts.stats {
+    if let Some(path) = &app.opts.stats {
         eprintln!("{}", app.stats.report());
+        let text = format!("{:#}\n", app.stats.json());
+        std::fs::write(path, text).map_err(|e| failed(format!("{}: {e}", path.display())))?;
     }
     app.outcome
 }

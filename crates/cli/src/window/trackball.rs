@@ -35,7 +35,44 @@ fn rotate(v: [f64; 3], axis: [f64; 3], angle: f64) -> [f64; 3] {
     [0, 1, 2].map(|i| v[i] * c + k[i] * s + axis[i] * d * (1.0 - c))
 }
 
+/// The free space around the sheet when the window opens, a fraction of the half window.
+pub const WINDOW_MARGIN: f64 = 0.1;
+
 impl Trackball {
+    /// The trackball a window opens with: `camera`'s direction, up and projection, framing
+    /// the sphere around `positions` (the bounding box's centre, the farthest point) with
+    /// [`WINDOW_MARGIN`], at `size` pixels.
+    pub fn around(camera: Camera, positions: &[[f64; 3]], size: [u32; 2]) -> Trackball {
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for q in positions {
+            for k in 0..3 {
+                lo[k] = lo[k].min(q[k]);
+                hi[k] = hi[k].max(q[k]);
+            }
+        }
+        let c = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
+        let r = positions
+            .iter()
+            .map(|q| ((q[0] - c[0]).powi(2) + (q[1] - c[1]).powi(2) + (q[2] - c[2]).powi(2)).sqrt())
+            .fold(0.0, f64::max);
+        let c = if c.iter().all(|v| v.is_finite()) {
+            c
+        } else {
+            [0.0; 3]
+        };
+        let mut t = Trackball::new(
+            Camera {
+                margin: WINDOW_MARGIN,
+                ..camera
+            },
+            c,
+            r,
+        );
+        t.resize(size[0], size[1]);
+        t
+    }
+
     /// A trackball starting from `camera`, framing the sphere of `center` and `radius`.
     pub fn new(camera: Camera, center: [f64; 3], radius: f64) -> Trackball {
         let radius = if radius.is_finite() && radius > 0.0 {

@@ -3,8 +3,7 @@
 //! cameras; what happens without a display.
 
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
-use std::time::{Duration, Instant};
+use std::process::Command;
 
 use image::RgbaImage;
 use shell_core::script::{apply, build, parse_script, Script};
@@ -21,96 +20,18 @@ fn temp(name: &str) -> PathBuf {
     d
 }
 
-/// An X server of the test's own, stopped when dropped.
-struct Xvfb {
-    child: Child,
-    display: String,
-}
-
-impl Xvfb {
-    fn start() -> Xvfb {
-        let base = 200 + (std::process::id() % 400) * 8;
-        for n in base..base + 64 {
-            if Path::new(&format!("/tmp/.X{n}-lock")).exists() {
-                continue;
-            }
-            let child = Command::new("Xvfb")
-                .args([
-                    &format!(":{n}"),
-                    "-screen",
-                    "0",
-                    "1280x1024x24",
-                    "-nolisten",
-                    "tcp",
-                ])
-                .stdout(Stdio::null())
-                .stderr(Stdio::null())
-                .spawn()
-                .expect("Xvfb (apt-get install xvfb; scripts/test installs it)");
-            let socket = format!("/tmp/.X11-unix/X{n}");
-            let t0 = Instant::now();
-            while t0.elapsed() < Duration::from_secs(20) {
-                if Path::new(&socket).exists() {
-                    return Xvfb {
-                        child,
-                        display: format!(":{n}"),
-                    };
-                }
-                std::thread::sleep(Duration::from_millis(50));
-            }
-            panic!("Xvfb :{n} did not start");
-        }
-        panic!("no free X display");
-    }
-
-    fn view(&self, args: &[&str]) -> Output {
-        let out = Command::new(env!("CARGO_BIN_EXE_shellfold"))
-            .arg("view")
-            .args(args)
-            .env("DISPLAY", &self.display)
-            .env_remove("WAYLAND_DISPLAY")
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(!err.contains("panicked"), "the viewer panicked: {err}");
-        out
-    }
-}
-
-impl Drop for Xvfb {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
-}
+#[path = "../support/xvfb.rs"]
+mod xvfb;
+use xvfb::Xvfb;
 
 const SIZE: [u32; 2] = [640, 480];
 const BLANK: &str = "[paper]\nwidth = 0.15\nheight = 0.15\nmaterial = \"kami\"\n";
 
-/// The trackball the window starts with on `script`'s flat sheet (as `shellfold view`
-/// frames it: the bounding sphere, a 10 % margin, the `[view]` camera).
+/// The trackball the window starts with on `script`'s flat sheet.
 fn start_trackball(script: &Script) -> Trackball {
     let sim = build(script).unwrap();
-    let x = &sim.state().x;
-    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-    for p in x {
-        for (k, c) in [p.x, p.y, p.z].into_iter().enumerate() {
-            lo[k] = lo[k].min(c);
-            hi[k] = hi[k].max(c);
-        }
-    }
-    let c = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
-    let r = x
-        .iter()
-        .map(|p| ((p.x - c[0]).powi(2) + (p.y - c[1]).powi(2) + (p.z - c[2]).powi(2)).sqrt())
-        .fold(0.0, f64::max);
-    let camera = Camera {
-        margin: 0.1,
-        ..ViewSpec::default().camera()
-    };
-    let mut t = Trackball::new(camera, c, r);
-    t.resize(SIZE[0], SIZE[1]);
-    t
+    let x: Vec<[f64; 3]> = sim.state().x.iter().map(|p| [p.x, p.y, p.z]).collect();
+    Trackball::around(ViewSpec::default().camera(), &x, SIZE)
 }
 
 /// Where `p` is drawn, moved `inward` pixels towards `towards` (so the ray hits the sheet).
@@ -330,8 +251,8 @@ fn a_replayed_session_folds_pins_and_saves_a_script_that_run_repeats_bit_for_bit
     );
 }
 
-/// A square sheet's two triangles seen by a camera looking straight down on it.
-fn square() -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<[f64; 2]>) {
+/// A picker on a unit square of two triangles, (0, 1, 2) and (0, 2, 3), in the plane z = 0.
+fn square() -> Picker {
     let p = vec![
         [0.0, 0.0, 0.0],
         [1.0, 0.0, 0.0],
@@ -339,7 +260,7 @@ fn square() -> (Vec<[f64; 3]>, Vec<[u32; 3]>, Vec<[f64; 2]>) {
         [0.0, 1.0, 0.0],
     ];
     let uv = p.iter().map(|q| [q[0], q[1]]).collect();
-    (p, vec![[0, 1, 2], [0, 2, 3]], uv)
+    Picker::new(p, vec![[0, 1, 2], [0, 2, 3]], uv).unwrap()
 }
 
 fn top_camera(projection: Projection) -> Camera {
@@ -365,8 +286,7 @@ fn picking_finds_the_face_edge_and_vertex_under_known_pixels() {
     ] {
         let cam = top_camera(projection);
         let pr = cam.projector().unwrap();
-        let (p, tris, uv) = square();
-        let picker = Picker::new(p.clone(), tris, uv).unwrap();
+        let picker = square();
         let at = |q: [f64; 3]| pr.to_pixel(q).unwrap().0;
         // Centroid of face 1 (0, 2, 3).
         let c = at([1.0 / 3.0, 2.0 / 3.0, 0.0]);
@@ -507,4 +427,60 @@ fn the_viewer_opens_every_asset_a_pattern_and_a_recording() {
             input.display()
         );
     }
+}
+
+#[test]
+fn a_session_records_free_running_exactly_and_undo_goes_back_to_before_the_last_fold() {
+    use shellfold_cli::window::session::Session;
+    let script = parse_script(
+        "[paper]\nwidth = 0.1\nheight = 0.1\nmesh = { edge_length = 0.01 }\n",
+        "sheet",
+    )
+    .unwrap();
+    let base = script.clone();
+    let mut s = Session::new(script, Box::new(move || build(&base))).unwrap();
+    let fold = |angle: f64| {
+        parse_script(
+            &format!(
+                "[paper]\nwidth = 0.1\nheight = 0.1\n[[step]]\nop = \"fold\"\nfrom = \"left-mid\"\nto = \"right-mid\"\nangle = {angle}\nduration = 0.2\n"
+            ),
+            "fold",
+        )
+        .unwrap()
+        .steps
+        .remove(0)
+    };
+    for _ in 0..3 {
+        s.advance().unwrap();
+    }
+    s.push(fold(90.0)).unwrap();
+    while s.queued() > 0 {
+        s.advance().unwrap();
+    }
+    s.advance().unwrap();
+    let after_first: Vec<[f64; 3]> = s.sim().state().x.iter().map(|p| [p.x, p.y, p.z]).collect();
+    let recorded = s.script();
+    s.push(fold(-60.0)).unwrap();
+    s.advance().unwrap();
+    assert!(s.can_undo());
+    assert!(s.undo_fold().unwrap());
+    // The second fold is gone; the state just before it is back (the free step after the
+    // first fold stays: it came before the fold undone).
+    assert_eq!(s.script(), recorded);
+    let back: Vec<[f64; 3]> = s.sim().state().x.iter().map(|p| [p.x, p.y, p.z]).collect();
+    assert_eq!(back, after_first);
+    // Running the recorded script gives the same bits.
+    let mut sim = build(&recorded).unwrap();
+    apply(&recorded, &mut sim, |_, _| {
+        std::ops::ControlFlow::Continue(())
+    })
+    .unwrap();
+    let ran: Vec<[f64; 3]> = sim.state().x.iter().map(|p| [p.x, p.y, p.z]).collect();
+    assert_eq!(ran, after_first);
+    let text = shellfold_cli::window::save::script_text(&recorded).unwrap();
+    assert!(
+        text.contains("steps = 3") && text.contains("steps = 1"),
+        "{text}"
+    );
+    assert_eq!(parse_script(&text, "saved").unwrap(), recorded);
 }
