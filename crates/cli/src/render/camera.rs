@@ -72,7 +72,7 @@ fn translation(t: V3) -> M4 {
 }
 
 /// Right-handed look-at from `eye` towards the origin (the eye looks down its −z).
-fn look_at(eye: V3, up: V3) -> Result<M4, RenderError> {
+pub(crate) fn look_at(eye: V3, up: V3) -> Result<M4, RenderError> {
     let f = normalize(scale(eye, -1.0))
         .ok_or_else(|| RenderError::InvalidCamera("direction is zero".into()))?;
     // An up parallel to the view direction leaves the roll undefined: take the axis least
@@ -111,7 +111,8 @@ fn perspective(fov_y: f64, aspect: f64, near: f64, far: f64) -> M4 {
     ]
 }
 
-fn orthographic(half_w: f64, half_h: f64, near: f64, far: f64) -> M4 {
+/// wgpu clip space: depth 0 at `near`, 1 at `far`, `half_w`×`half_h` either side of the axis.
+pub(crate) fn orthographic(half_w: f64, half_h: f64, near: f64, far: f64) -> M4 {
     let d = far - near;
     [
         [1.0 / half_w, 0.0, 0.0, 0.0],

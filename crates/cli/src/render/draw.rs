@@ -9,6 +9,7 @@ use super::geometry::{LineVertex, MeshVertex};
 use super::gpu::Gpu;
 use super::pipelines::Pipelines;
 use super::prepare::Prepared;
+use super::shadow::ShadowMap;
 use super::target::Attachments;
 
 /// Refuses frames whose vertices do not fit one buffer of the device.
@@ -47,13 +48,14 @@ pub(crate) fn scoped<T>(gpu: &Gpu, f: impl FnOnce() -> T) -> Result<T, RenderErr
     Ok(out)
 }
 
-/// Records `frame` into `encoder`: the paper, then the lines, drawn with `attachments` and
-/// resolved into `view` (or drawn straight into it at one sample per pixel). `view` has
-/// the pipelines' format and the attachments' size.
+/// Records `frame` into `encoder`: the shadow map when the frame has shadows, then the
+/// paper and the lines, drawn with `attachments` and resolved into `view` (or drawn
+/// straight into it at one sample per pixel). `view` has the pipelines' format and the
+/// attachments' size.
 pub(crate) fn encode(
     device: &wgpu::Device,
     encoder: &mut wgpu::CommandEncoder,
-    pipelines: &Pipelines,
+    (pipelines, shadow): (&Pipelines, &ShadowMap),
     attachments: &Attachments,
     frame: &Prepared,
     view: &wgpu::TextureView,
@@ -64,12 +66,22 @@ pub(crate) fn encode(
         usage: wgpu::BufferUsages::UNIFORM,
     });
     let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("uniforms"),
+        label: Some("uniforms and shadow map"),
         layout: &pipelines.layout,
-        entries: &[wgpu::BindGroupEntry {
-            binding: 0,
-            resource: uniforms.as_entire_binding(),
-        }],
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: uniforms.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: wgpu::BindingResource::TextureView(&shadow.view),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: wgpu::BindingResource::Sampler(&shadow.sampler),
+            },
+        ],
     });
     let vertices = |label, contents: &[u8]| {
         (!contents.is_empty()).then(|| {
@@ -82,6 +94,9 @@ pub(crate) fn encode(
     };
     let mesh = vertices("paper", bytemuck::cast_slice(&frame.mesh));
     let lines = vertices("lines", bytemuck::cast_slice(&frame.lines));
+    if let (true, Some(buf)) = (frame.shadows, &mesh) {
+        shadow.encode(device, encoder, &uniforms, buf, frame.mesh.len() as u32);
+    }
 
     let [r, g, b] = frame.background.map(|c| f64::from(c) / 255.0);
     // Multisampled: draw into the attachment, resolve into the view and keep only that.

@@ -1,5 +1,5 @@
-//! Vertex data for the GPU: paper triangles with per-corner normals, and lines as quads
-//! that the vertex shader widens to a width in pixels.
+//! Vertex data for the GPU: paper triangles with per-corner normals and contact
+//! darkening, and lines as quads that the vertex shader widens to a width in pixels.
 
 use bytemuck::{Pod, Zeroable};
 
@@ -9,6 +9,8 @@ use bytemuck::{Pod, Zeroable};
 pub(crate) struct MeshVertex {
     pub pos: [f32; 3],
     pub normal: [f32; 3],
+    /// Brightness kept by contact darkening: 1 away from other layers.
+    pub occlusion: f32,
 }
 
 /// One of a line segment's six quad corners: both ends, which corner this is, colour and
@@ -32,6 +34,8 @@ pub(crate) struct LineVertex {
 pub(crate) struct Uniforms {
     pub view: [[f32; 4]; 4],
     pub proj: [[f32; 4]; 4],
+    /// Model coordinates to the key light's shadow-map clip space.
+    pub light_view_proj: [[f32; 4]; 4],
     pub front: [f32; 4],
     pub back: [f32; 4],
     /// xyz: unit direction towards the key light in view space; w: its strength.
@@ -42,6 +46,9 @@ pub(crate) struct Uniforms {
     pub params: [f32; 4],
     /// xy: image size in pixels.
     pub viewport: [f32; 4],
+    /// x: 1 to shadow the key light; y: lookup offset along the normal (model units);
+    /// z: depth bias (light clip depth); w: one shadow-map texel in texture coordinates.
+    pub shadow: [f32; 4],
 }
 
 /// Appends the quad of segment `a`–`b` (two triangles).

@@ -51,3 +51,22 @@ pub(crate) type M4 = [[f64; 4]; 4];
 pub(crate) fn m4_to_f32(m: &M4) -> [[f32; 4]; 4] {
     m.map(|c| c.map(|x| x as f32))
 }
+
+/// The product `a b` (apply `b`, then `a`).
+pub(crate) fn m4_mul(a: &M4, b: &M4) -> M4 {
+    b.map(|col| {
+        let mut out = [0.0; 4];
+        for (k, ak) in a.iter().enumerate() {
+            for r in 0..4 {
+                out[r] += ak[r] * col[k];
+            }
+        }
+        out
+    })
+}
+
+/// The direction `v` given in the space of `m` (a rotation plus translation) back in the
+/// space `m` maps from: the transposed rotation applied to `v`.
+pub(crate) fn unrotate(m: &M4, v: V3) -> V3 {
+    [0, 1, 2].map(|i| dot([m[i][0], m[i][1], m[i][2]], v))
+}

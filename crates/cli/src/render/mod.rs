@@ -1,6 +1,7 @@
 //! Headless rendering of folded paper with wgpu: images of a sheet in 3D (two-sided paper,
-//! smooth inside panels and sharp across creases, creases drawn as lines) and flat
-//! crease-pattern diagrams, plus PNG and animation output.
+//! smooth inside panels and sharp across creases, creases drawn as lines, shadows of the
+//! key light and darkening where layers lie close) and flat crease-pattern diagrams, plus
+//! PNG and animation output.
 //!
 //! The renderer takes plain data ([`Scene`], [`Diagram`]), not simulation types. It draws
 //! offscreen on whatever adapter wgpu finds (a GPU, or the lavapipe software Vulkan driver,
@@ -10,23 +11,26 @@
 //! on the same driver, into an image or a texture alike.
 //!
 //! Inside, each module uses only those listed before it: errors, plain data and maths
-//! (`error`, `math`, `scene`, `style`, `camera`, `geometry`, `normals`), the frame built on
-//! the CPU (`prepare`), the device and what it draws with (`pipelines`, `gpu`, `target`),
-//! recording a frame (`draw`), and the front, [`Renderer`]. Files (`output`) need errors
-//! only.
+//! (`error`, `math`, `scene`, `style`, `camera`, `light`, `geometry`, `normals`,
+//! `occlusion`), the frame built on the CPU (`prepare`), the device and what it draws with
+//! (`pipelines`, `shadow`, `gpu`, `target`), recording a frame (`draw`), and the front,
+//! [`Renderer`]. Files (`output`) need errors only.
 
 mod camera;
 mod draw;
 mod error;
 mod geometry;
 mod gpu;
+mod light;
 mod math;
 mod normals;
+mod occlusion;
 mod output;
 mod pipelines;
 mod prepare;
 mod renderer;
 mod scene;
+mod shadow;
 mod style;
 mod target;
 

@@ -4,14 +4,16 @@
 use super::camera::{top_down, Camera, Frame};
 use super::error::RenderError;
 use super::geometry::{dash_pieces, push_segment, rgba, LineVertex, MeshVertex, Uniforms};
-use super::math::{is_finite, m4_to_f32, norm, sub, to_f32, V3};
+use super::light::shadow_frame;
+use super::math::{is_finite, m4_to_f32, norm, sub, to_f32, unrotate, V3};
 use super::normals::corner_normals;
+use super::occlusion::corner_occlusion;
 use super::scene::{Diagram, LineKind, Scene};
 use super::style::{DiagramStyle, Style};
 
 /// Where the key light comes from in view space (x right, y up, z towards the viewer):
 /// above and to the left of the eye, so whatever faces the camera is lit and panels at
-/// different angles differ.
+/// different angles differ. It alone casts shadows.
 const KEY: [f64; 3] = [-0.3, 0.4, 0.87];
 /// A weaker fill light from the lower right, so a panel turned away from the key light is
 /// not left in flat ambient.
@@ -26,6 +28,8 @@ const LINE_OFFSET_PX: f64 = 3.0;
 pub(crate) struct Prepared {
     pub width: u32,
     pub height: u32,
+    /// Whether the key light's shadow map is drawn (and `uniforms.shadow` set).
+    pub shadows: bool,
     pub background: [u8; 3],
     pub mesh: Vec<MeshVertex>,
     pub lines: Vec<LineVertex>,
@@ -82,6 +86,7 @@ fn uniforms(frame: &Frame, radius: f64, width: u32, height: u32) -> Uniforms {
     Uniforms {
         view: m4_to_f32(&frame.view),
         proj: m4_to_f32(&frame.proj),
+        light_view_proj: [[0.0; 4]; 4],
         front: [0.0; 4],
         back: [0.0; 4],
         light: unit(KEY),
@@ -93,6 +98,21 @@ fn uniforms(frame: &Frame, radius: f64, width: u32, height: u32) -> Uniforms {
             0.0,
         ],
         viewport: [width as f32, height as f32, 0.0, 0.0],
+        shadow: [0.0; 4],
+    }
+}
+
+/// Shadows of the key light: its shadow frame (the key's direction taken back from view
+/// to model coordinates) in `u`.
+fn set_shadow(u: &mut Uniforms, frame: &Frame, radius: f64) {
+    if let Some(s) = shadow_frame(unrotate(&frame.view, KEY), radius) {
+        u.light_view_proj = m4_to_f32(&s.view_proj);
+        u.shadow = [
+            1.0,
+            s.normal_offset as f32,
+            s.depth_bias as f32,
+            s.texel as f32,
+        ];
     }
 }
 
@@ -127,9 +147,19 @@ pub(crate) fn prepare_scene(
     let at = |q: V3| to_f32(sub(q, c));
 
     let normals = corner_normals(p, scene.triangles, scene.sharp);
+    let occlusion = if style.occlusion {
+        corner_occlusion(p, scene.triangles, &normals, radius)
+    } else {
+        vec![1.0; normals.len()]
+    };
     let mesh = corners()
         .zip(normals)
-        .map(|(q, normal)| MeshVertex { pos: at(q), normal })
+        .zip(occlusion)
+        .map(|((q, normal), occlusion)| MeshVertex {
+            pos: at(q),
+            normal,
+            occlusion,
+        })
         .collect();
 
     let mut lines: Vec<LineVertex> = Vec::new();
@@ -167,9 +197,13 @@ pub(crate) fn prepare_scene(
     u.light[3] = diffuse * (1.0 - FILL_SHARE);
     u.fill[3] = diffuse * FILL_SHARE;
     u.params[0] = style.ambient.clamp(0.0, 1.0);
+    if style.shadows {
+        set_shadow(&mut u, &frame, radius);
+    }
     Ok(Prepared {
         width: camera.width,
         height: camera.height,
+        shadows: u.shadow[0] > 0.5,
         background: style.background,
         mesh,
         lines,
@@ -225,6 +259,7 @@ pub(crate) fn prepare_diagram(
         .map(|&i| MeshVertex {
             pos: at(flat(d.uv[i as usize])),
             normal: [0.0, 0.0, 1.0],
+            occlusion: 1.0,
         })
         .collect();
 
@@ -270,6 +305,7 @@ pub(crate) fn prepare_diagram(
     Ok(Prepared {
         width,
         height,
+        shadows: false,
         background: style.background,
         mesh,
         lines,

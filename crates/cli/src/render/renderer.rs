@@ -9,6 +9,7 @@ use super::gpu::{backend_names, Gpu};
 use super::pipelines::Pipelines;
 use super::prepare::{prepare_diagram, prepare_scene, Prepared};
 use super::scene::{Diagram, Scene};
+use super::shadow::ShadowMap;
 use super::style::{DiagramStyle, Style};
 use super::target::{strip_padding, Attachments, Readback, IMAGE_FORMAT};
 
@@ -20,6 +21,8 @@ pub struct Renderer {
     gpu: Gpu,
     /// Pipelines for each colour format drawn into so far, the image format's first.
     pipelines: Vec<Pipelines>,
+    /// The key light's shadow map, drawn anew for each frame with shadows.
+    shadow: ShadowMap,
     /// Kept between frames of one size and format.
     attachments: Option<Attachments>,
     /// Kept between images of one size.
@@ -91,10 +94,12 @@ impl Renderer {
 
     fn on(gpu: Gpu) -> Result<Renderer, RenderError> {
         let pipelines = Pipelines::new(&gpu.device, IMAGE_FORMAT, gpu.samples(IMAGE_FORMAT));
+        let shadow = ShadowMap::new(&gpu.device);
         gpu.take_errors()?;
         Ok(Renderer {
             gpu,
             pipelines: vec![pipelines],
+            shadow,
             attachments: None,
             readback: None,
         })
@@ -236,7 +241,7 @@ impl Renderer {
             encode(
                 &self.gpu.device,
                 &mut encoder,
-                pipelines,
+                (pipelines, &self.shadow),
                 attachments,
                 frame,
                 target.view,
@@ -280,7 +285,7 @@ impl Renderer {
             encode(
                 device,
                 &mut encoder,
-                pipelines,
+                (pipelines, &self.shadow),
                 attachments,
                 frame,
                 &readback.view,

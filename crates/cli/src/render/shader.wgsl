@@ -1,8 +1,11 @@
-// Paper (two-sided, diffuse + ambient) and lines (screen-space quads).
+// Paper (two-sided, diffuse + ambient, the key light shadowed, contact darkening), its
+// depth seen from the key light (the shadow map), and lines (screen-space quads).
 
 struct Uniforms {
     view: mat4x4<f32>,
     proj: mat4x4<f32>,
+    // Model coordinates to the key light's shadow-map clip space.
+    light_view_proj: mat4x4<f32>,
     front: vec4<f32>,
     back: vec4<f32>,
     // xyz: unit direction towards the key light in view space; w: its strength.
@@ -13,30 +16,74 @@ struct Uniforms {
     params: vec4<f32>,
     // xy: image size in pixels.
     viewport: vec4<f32>,
+    // x: 1 to shadow the key light; y: lookup offset along the normal (model units);
+    // z: depth bias (light clip depth); w: one shadow-map texel in texture coordinates.
+    shadow: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> u: Uniforms;
+// Not used by the shadow pass, whose layout has the uniforms only.
+@group(0) @binding(1) var shadow_map: texture_depth_2d;
+@group(0) @binding(2) var shadow_sampler: sampler_comparison;
 
 struct MeshOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) normal: vec3<f32>,
+    @location(1) model_pos: vec3<f32>,
+    @location(2) model_normal: vec3<f32>,
+    @location(3) occlusion: f32,
 };
 
 @vertex
-fn vs_mesh(@location(0) pos: vec3<f32>, @location(1) normal: vec3<f32>) -> MeshOut {
+fn vs_mesh(
+    @location(0) pos: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) occlusion: f32,
+) -> MeshOut {
     var o: MeshOut;
     o.clip = u.proj * (u.view * vec4<f32>(pos, 1.0));
     // The view matrix is a rotation plus translation: normals transform with it.
     o.normal = (u.view * vec4<f32>(normal, 0.0)).xyz;
+    o.model_pos = pos;
+    o.model_normal = normal;
+    o.occlusion = occlusion;
     return o;
+}
+
+// Depth only: the paper seen from the key light, both sides casting.
+@vertex
+fn vs_shadow(@location(0) pos: vec3<f32>) -> @builtin(position) vec4<f32> {
+    return u.light_view_proj * vec4<f32>(pos, 1.0);
+}
+
+// How much of the key light reaches model point `p` on the side whose normal is `n`
+// (unit, model coordinates): 3×3 comparisons a texel apart, each filtered over 2×2
+// texels by the sampler, so the edge of a shadow is soft and free of steps.
+fn key_light_reaching(p: vec3<f32>, n: vec3<f32>) -> f32 {
+    if u.shadow.x < 0.5 {
+        return 1.0;
+    }
+    let q = u.light_view_proj * vec4<f32>(p + n * u.shadow.y, 1.0);
+    let uv = vec2<f32>(0.5 + 0.5 * q.x, 0.5 - 0.5 * q.y);
+    let depth = q.z - u.shadow.z;
+    var lit = 0.0;
+    for (var i = -1; i <= 1; i++) {
+        for (var j = -1; j <= 1; j++) {
+            let at = uv + vec2<f32>(f32(i), f32(j)) * u.shadow.w;
+            lit += textureSampleCompareLevel(shadow_map, shadow_sampler, at, depth);
+        }
+    }
+    return lit / 9.0;
 }
 
 @fragment
 fn fs_mesh(in: MeshOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     let len = length(in.normal);
     var n = vec3<f32>(0.0, 0.0, 1.0);
+    var m = vec3<f32>(0.0, 0.0, 1.0);
     if len > 1e-12 {
         n = in.normal / len;
+        m = in.model_normal / len;
     }
     // Triangles are counter-clockwise seen from the front, so a front-facing fragment shows
     // the front; on the back the normal is flipped to face the viewer, lighting both sides.
@@ -44,10 +91,14 @@ fn fs_mesh(in: MeshOut, @builtin(front_facing) front: bool) -> @location(0) vec4
     if !front {
         base = u.back.rgb;
         n = -n;
+        m = -m;
     }
-    let shade = u.params.x + u.light.w * max(dot(n, u.light.xyz), 0.0)
-        + u.fill.w * max(dot(n, u.fill.xyz), 0.0);
-    return vec4<f32>(base * shade, 1.0);
+    var key = max(dot(n, u.light.xyz), 0.0);
+    if key > 0.0 {
+        key *= key_light_reaching(in.model_pos, m);
+    }
+    let shade = u.params.x + u.light.w * key + u.fill.w * max(dot(n, u.fill.xyz), 0.0);
+    return vec4<f32>(base * shade * in.occlusion, 1.0);
 }
 
 struct LineIn {

@@ -32,6 +32,10 @@ pub struct Style {
     pub ambient: f32,
     /// Strength of the diffuse light (0 to 1); `ambient + diffuse` is the brightest shade.
     pub diffuse: f32,
+    /// Whether the key light casts shadows (the paper on itself).
+    pub shadows: bool,
+    /// Whether paper lying close over other paper is darkened, so stacked layers read.
+    pub occlusion: bool,
 }
 
 impl Default for Style {
@@ -51,6 +55,8 @@ impl Default for Style {
             outline_width: 1.5,
             ambient: 0.45,
             diffuse: 0.55,
+            shadows: true,
+            occlusion: true,
         }
     }
 }
