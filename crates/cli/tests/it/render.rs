@@ -57,6 +57,17 @@ impl Mesh {
             outline: &self.outline,
         }
     }
+
+    /// Adds `other`'s triangles and outline (creases left out), as a separate piece.
+    fn append(&mut self, other: &Mesh) {
+        let first = self.positions.len() as u32;
+        self.positions.extend(&other.positions);
+        let shift = |i: u32| i + first;
+        self.triangles
+            .extend(other.triangles.iter().map(|t| t.map(shift)));
+        self.outline
+            .extend(other.outline.iter().map(|e| e.map(shift)));
+    }
 }
 
 /// An `n`×`n`-cell grid over [-1, 1]², counter-clockwise in xy (front = +z), mapped
@@ -524,6 +535,31 @@ fn folded_sheet_matches_its_reference_image() {
     check_reference("folded", &img);
 }
 
+/// The floating square of [`floating_square`] over a sheet that also has a flap lying on
+/// it, a fifth of the contact darkening's reach above its corner.
+fn layers() -> Mesh {
+    let mut m = floating_square();
+    m.append(&grid(
+        4,
+        |x, y| [0.35 * x + 0.6, 0.35 * y - 0.6, 0.003],
+        None,
+    ));
+    m
+}
+
+#[test]
+fn layers_match_their_reference_image() {
+    let m = layers();
+    let img = renderer()
+        .render(
+            &m.scene(),
+            &Style::default(),
+            &camera(Camera::default().direction, 256),
+        )
+        .unwrap_or_else(|e| panic!("{e}"));
+    check_reference("layers", &img);
+}
+
 #[test]
 fn diagram_matches_its_reference_image() {
     let p = pattern();
@@ -745,4 +781,65 @@ fn a_renderer_on_a_callers_device_draws_the_same_image() {
         got.as_raw() == want.as_raw(),
         "the caller's device draws otherwise"
     );
+}
+
+/// A 2×2 sheet over [-1, 1]² at z = 0 and, floating half a unit above its middle, a small
+/// square over [-0.3, 0.3]², both front up.
+fn floating_square() -> Mesh {
+    let mut m = grid(8, |x, y| [x, y, 0.0], None);
+    m.append(&grid(2, |x, y| [0.3 * x, 0.3 * y, 0.5], None));
+    m
+}
+
+#[test]
+fn a_square_floating_above_a_sheet_shadows_it() {
+    let m = floating_square();
+    // Straight down, orthographic: view space is model space, and the key light comes
+    // from (-0.3, 0.4, 0.87), so the shadow falls 0.5 · (0.34, -0.46) from the square:
+    // over [-0.13, 0.47] × [-0.53, 0.07], partly beside the square, seen from above.
+    let cam = Camera {
+        up: [0.0, 1.0, 0.0],
+        projection: Projection::Orthographic,
+        ..camera([0.0, 0.0, 1.0], 128)
+    };
+    // The bounding sphere (radius 1.44 around z = 0.25) fills 95 % of the half image.
+    let to_px = |x: f64, y: f64| {
+        let scale = 64.0 * 0.95 / (1.0f64 + 1.0 + 0.0625).sqrt();
+        ((64.0 + x * scale) as u32, (64.0 - y * scale) as u32)
+    };
+    let mut r = renderer();
+    let mut draw = |shadows: bool| {
+        let style = Style {
+            shadows,
+            ..test_style()
+        };
+        let img = r
+            .render(&m.scene(), &style, &cam)
+            .unwrap_or_else(|e| panic!("{e}"));
+        dump(if shadows { "shadow-on" } else { "shadow-off" }, &img);
+        img
+    };
+    let (on, off) = (draw(true), draw(false));
+    let at = |img: &RgbaImage, (x, y): (f64, f64)| {
+        let (i, j) = to_px(x, y);
+        px(img, i, j)
+    };
+    for shaded in [(0.39, -0.2), (0.1, -0.45), (0.0, -0.4)] {
+        let (a, b) = (luma(at(&on, shaded)), luma(at(&off, shaded)));
+        eprintln!("shadow at {shaded:?}: {a} with shadows, {b} without");
+        assert!(a + 60 < b, "{shaded:?}: {a} with shadows vs {b}");
+        // Darker paper, still the front's colour.
+        assert!(is_front(at(&on, shaded)), "{shaded:?}");
+    }
+    // Lit paper, on the sheet and on the square, is as bright either way.
+    for lit in [
+        (-0.6, 0.6),
+        (0.7, -0.2),
+        (0.2, -0.8),
+        (0.0, 0.0),
+        (-0.5, -0.5),
+    ] {
+        let (a, b) = (luma(at(&on, lit)), luma(at(&off, lit)));
+        assert!((a - b).abs() <= 3, "{lit:?}: {a} with shadows vs {b}");
+    }
 }
