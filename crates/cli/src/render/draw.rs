@@ -48,10 +48,10 @@ pub(crate) fn scoped<T>(gpu: &Gpu, f: impl FnOnce() -> T) -> Result<T, RenderErr
     Ok(out)
 }
 
-/// Records `frame` into `encoder`: the shadow map when the frame has shadows, then the
-/// paper and the lines, drawn with `attachments` and resolved into `view` (or drawn
-/// straight into it at one sample per pixel). `view` has the pipelines' format and the
-/// attachments' size.
+/// Records `frame` into `encoder`: the shadow map when the frame has shadows (`shadow` of
+/// the frame's size), then the paper and the lines, drawn with `attachments` and resolved
+/// into `view` (or drawn straight into it at one sample per pixel). `view` has the
+/// pipelines' format and the attachments' size.
 pub(crate) fn encode(
     device: &wgpu::Device,
     encoder: &mut wgpu::CommandEncoder,
@@ -94,7 +94,7 @@ pub(crate) fn encode(
     };
     let mesh = vertices("paper", bytemuck::cast_slice(&frame.mesh));
     let lines = vertices("lines", bytemuck::cast_slice(&frame.lines));
-    if let (true, Some(buf)) = (frame.shadows, &mesh) {
+    if let (Some(_), Some(buf)) = (frame.shadow_map, &mesh) {
         shadow.encode(device, encoder, &uniforms, buf, frame.mesh.len() as u32);
     }
 

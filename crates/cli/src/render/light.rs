@@ -3,9 +3,11 @@
 //!
 //! The light is directional, so its projection is parallel. The sphere the camera frames
 //! (radius `r` around the origin, the model already centred there) is what the shadow map
-//! covers: `2r` across in `SHADOW_MAP_SIZE` texels, depth `0` at the sphere's side facing
-//! the light and `1` at the far side. Tighter would need the model's shape seen from the
-//! light; the sphere is exact for a sheet seen edge-on and never clips.
+//! covers: `2r` across, depth `0` at the sphere's side facing the light and `1` at the far
+//! side. Tighter would need the model's shape seen from the light; the sphere is exact for
+//! a sheet seen edge-on and never clips. The camera frames the same sphere, so a map with
+//! as many texels a side as the image has pixels (see [`shadow_map_size`]) gives about one
+//! texel per pixel whatever the image's size.
 //!
 //! Paper is thin: layers of a folded sheet lie a small fraction of a texel apart. The
 //! biases are therefore as small as acne allows, in texels (so they scale with the model):
@@ -17,8 +19,20 @@
 use super::camera::{look_at, orthographic};
 use super::math::{m4_mul, normalize, scale, M4, V3};
 
-/// Texels a side of the shadow map: 2 per pixel of a 1024-pixel frame filled by the model.
-pub(crate) const SHADOW_MAP_SIZE: u32 = 2048;
+/// Fewest texels a side of a shadow map, so small images still get soft-edged shadows.
+const MIN_MAP_SIZE: u32 = 256;
+
+/// Most texels a side of a shadow map (WebGPU guarantees 8192).
+const MAX_MAP_SIZE: u32 = 2048;
+
+/// Texels a side of the shadow map of a `width`×`height` frame: the longer side rounded
+/// up to a power of two, within 256 to 2048.
+pub(crate) fn shadow_map_size(width: u32, height: u32) -> u32 {
+    width
+        .max(height)
+        .next_power_of_two()
+        .clamp(MIN_MAP_SIZE, MAX_MAP_SIZE)
+}
 
 /// How far a shadow lookup moves along the shaded side's normal, in texels.
 const NORMAL_OFFSET_TEXELS: f64 = 1.5;
@@ -38,23 +52,27 @@ pub(crate) struct ShadowFrame {
     pub depth_bias: f64,
     /// One texel in texture coordinates.
     pub texel: f64,
+    /// Texels a side of the map.
+    pub size: u32,
 }
 
 /// The shadow frame of a light shining from direction `toward_light` (model coordinates,
-/// any length but zero) onto a sphere of `radius` around the origin.
-pub(crate) fn shadow_frame(toward_light: V3, radius: f64) -> Option<ShadowFrame> {
+/// any length but zero) onto a sphere of `radius` around the origin, for a map of `size`
+/// texels a side.
+pub(crate) fn shadow_frame(toward_light: V3, radius: f64, size: u32) -> Option<ShadowFrame> {
     let dir = normalize(toward_light)?;
     let dist = 2.0 * radius;
     // Any up: the map is square and the light has no roll of its own.
     let view = look_at(scale(dir, dist), [0.0, 0.0, 1.0]).ok()?;
     let (near, far) = (dist - 1.01 * radius, dist + 1.01 * radius);
     let proj = orthographic(radius, radius, near, far);
-    let texel_len = 2.0 * radius / f64::from(SHADOW_MAP_SIZE);
+    let texel_len = 2.0 * radius / f64::from(size);
     Some(ShadowFrame {
         view_proj: m4_mul(&proj, &view),
         normal_offset: NORMAL_OFFSET_TEXELS * texel_len,
         depth_bias: DEPTH_BIAS_TEXELS * texel_len / (far - near),
-        texel: 1.0 / f64::from(SHADOW_MAP_SIZE),
+        texel: 1.0 / f64::from(size),
+        size,
     })
 }
 
@@ -76,7 +94,7 @@ mod tests {
     #[test]
     fn the_sphere_fills_the_map_and_depth_grows_away_from_the_light() {
         let dir = [0.3, -0.5, 0.8];
-        let f = shadow_frame(dir, 2.0).expect("a frame");
+        let f = shadow_frame(dir, 2.0, 1024).expect("a frame");
         let d = normalize(dir).expect("unit");
         let near = apply(&f.view_proj, scale(d, 2.0));
         let far = apply(&f.view_proj, scale(d, -2.0));
@@ -87,6 +105,15 @@ mod tests {
         let rim = apply(&f.view_proj, scale(side, 2.0));
         let r = rim[0].hypot(rim[1]);
         assert!((r - 1.0).abs() < 1e-9, "{rim:?}");
-        assert!(shadow_frame([0.0; 3], 1.0).is_none());
+        assert!(shadow_frame([0.0; 3], 1.0, 1024).is_none());
+    }
+
+    #[test]
+    fn the_map_follows_the_image_within_bounds() {
+        assert_eq!(shadow_map_size(1024, 1024), 1024);
+        assert_eq!(shadow_map_size(200, 120), 256);
+        assert_eq!(shadow_map_size(1, 1), 256);
+        assert_eq!(shadow_map_size(1500, 400), 2048);
+        assert_eq!(shadow_map_size(8000, 8000), 2048);
     }
 }

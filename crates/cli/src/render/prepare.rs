@@ -4,7 +4,7 @@
 use super::camera::{top_down, Camera, Frame};
 use super::error::RenderError;
 use super::geometry::{dash_pieces, push_segment, rgba, LineVertex, MeshVertex, Uniforms};
-use super::light::shadow_frame;
+use super::light::{shadow_frame, shadow_map_size};
 use super::math::{is_finite, m4_to_f32, norm, sub, to_f32, unrotate, V3};
 use super::normals::corner_normals;
 use super::occlusion::corner_occlusion;
@@ -28,8 +28,9 @@ const LINE_OFFSET_PX: f64 = 3.0;
 pub(crate) struct Prepared {
     pub width: u32,
     pub height: u32,
-    /// Whether the key light's shadow map is drawn (and `uniforms.shadow` set).
-    pub shadows: bool,
+    /// Texels a side of the key light's shadow map when it is drawn (and `uniforms.shadow`
+    /// set).
+    pub shadow_map: Option<u32>,
     pub background: [u8; 3],
     pub mesh: Vec<MeshVertex>,
     pub lines: Vec<LineVertex>,
@@ -102,18 +103,18 @@ fn uniforms(frame: &Frame, radius: f64, width: u32, height: u32) -> Uniforms {
     }
 }
 
-/// Shadows of the key light: its shadow frame (the key's direction taken back from view
-/// to model coordinates) in `u`.
-fn set_shadow(u: &mut Uniforms, frame: &Frame, radius: f64) {
-    if let Some(s) = shadow_frame(unrotate(&frame.view, KEY), radius) {
-        u.light_view_proj = m4_to_f32(&s.view_proj);
-        u.shadow = [
-            1.0,
-            s.normal_offset as f32,
-            s.depth_bias as f32,
-            s.texel as f32,
-        ];
-    }
+/// Shadows of the key light: its shadow frame for a map of `size` texels a side (the key's
+/// direction taken back from view to model coordinates) in `u`. Returns the map's size.
+fn set_shadow(u: &mut Uniforms, frame: &Frame, radius: f64, size: u32) -> Option<u32> {
+    let s = shadow_frame(unrotate(&frame.view, KEY), radius, size)?;
+    u.light_view_proj = m4_to_f32(&s.view_proj);
+    u.shadow = [
+        1.0,
+        s.normal_offset as f32,
+        s.depth_bias as f32,
+        s.texel as f32,
+    ];
+    Some(s.size)
 }
 
 fn finite_width(w: f32) -> f32 {
@@ -197,13 +198,20 @@ pub(crate) fn prepare_scene(
     u.light[3] = diffuse * (1.0 - FILL_SHARE);
     u.fill[3] = diffuse * FILL_SHARE;
     u.params[0] = style.ambient.clamp(0.0, 1.0);
-    if style.shadows {
-        set_shadow(&mut u, &frame, radius);
-    }
+    let shadow_map = if style.shadows {
+        set_shadow(
+            &mut u,
+            &frame,
+            radius,
+            shadow_map_size(camera.width, camera.height),
+        )
+    } else {
+        None
+    };
     Ok(Prepared {
         width: camera.width,
         height: camera.height,
-        shadows: u.shadow[0] > 0.5,
+        shadow_map,
         background: style.background,
         mesh,
         lines,
@@ -305,7 +313,7 @@ pub(crate) fn prepare_diagram(
     Ok(Prepared {
         width,
         height,
-        shadows: false,
+        shadow_map: None,
         background: style.background,
         mesh,
         lines,

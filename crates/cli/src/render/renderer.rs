@@ -6,6 +6,7 @@ use super::camera::Camera;
 use super::draw::{check_buffers, encode, scoped};
 use super::error::RenderError;
 use super::gpu::{backend_names, Gpu};
+use super::light::shadow_map_size;
 use super::pipelines::Pipelines;
 use super::prepare::{prepare_diagram, prepare_scene, Prepared};
 use super::scene::{Diagram, Scene};
@@ -21,7 +22,8 @@ pub struct Renderer {
     gpu: Gpu,
     /// Pipelines for each colour format drawn into so far, the image format's first.
     pipelines: Vec<Pipelines>,
-    /// The key light's shadow map, drawn anew for each frame with shadows.
+    /// The key light's shadow map, drawn anew for each frame with shadows; kept between
+    /// frames that ask for one of the same size.
     shadow: ShadowMap,
     /// Kept between frames of one size and format.
     attachments: Option<Attachments>,
@@ -94,7 +96,7 @@ impl Renderer {
 
     fn on(gpu: Gpu) -> Result<Renderer, RenderError> {
         let pipelines = Pipelines::new(&gpu.device, IMAGE_FORMAT, gpu.samples(IMAGE_FORMAT));
-        let shadow = ShadowMap::new(&gpu.device);
+        let shadow = ShadowMap::new(&gpu.device, shadow_map_size(1, 1));
         gpu.take_errors()?;
         Ok(Renderer {
             gpu,
@@ -237,6 +239,9 @@ impl Renderer {
             let pipelines = &self.pipelines[k];
             let attachments =
                 attachments_for(&mut self.attachments, &self.gpu.device, size, pipelines);
+            if let Some(side) = frame.shadow_map {
+                self.shadow.fit(&self.gpu.device, side);
+            }
             let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
             encode(
                 &self.gpu.device,
@@ -279,6 +284,9 @@ impl Renderer {
                 .get_or_insert_with(|| Readback::new(device, width, height));
             let attachments =
                 attachments_for(&mut self.attachments, device, (width, height), pipelines);
+            if let Some(side) = frame.shadow_map {
+                self.shadow.fit(device, side);
+            }
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("frame"),
             });

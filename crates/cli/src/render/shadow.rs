@@ -2,8 +2,8 @@
 //! frame with shadows, the comparison sampler the paper reads it with, and the depth-only
 //! pipeline that draws it.
 //!
-//! One map serves every frame, whatever its size or colour format: it covers the model's
-//! bounding sphere (see `light`), not the image. Both sides of the paper cast shadows (no
+//! The map covers the model's bounding sphere (see `light`), with a side in texels that
+//! follows the image's; it is kept between frames that ask for the same side. Both sides of the paper cast shadows (no
 //! culling). The rasterizer adds a slope-scaled depth bias, so paper seen steeply from the
 //! light does not shadow itself across its own depth steps; the constant part of the bias
 //! is the shader's, in texels. A lookup is lit where its depth is at most the map's
@@ -12,7 +12,6 @@
 use std::mem::size_of;
 
 use super::geometry::MeshVertex;
-use super::light::SHADOW_MAP_SIZE;
 use super::pipelines::{uniform_entry, MESH_ATTRIBUTES};
 
 /// Depth format of the shadow map.
@@ -22,6 +21,8 @@ const SHADOW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 const SLOPE_BIAS: f32 = 1.0;
 
 pub(crate) struct ShadowMap {
+    /// Texels a side of the map.
+    pub size: u32,
     /// The map, to draw into and to read.
     pub view: wgpu::TextureView,
     pub sampler: wgpu::Sampler,
@@ -30,12 +31,12 @@ pub(crate) struct ShadowMap {
     pub pipeline: wgpu::RenderPipeline,
 }
 
-fn map_view(device: &wgpu::Device) -> wgpu::TextureView {
+fn map_view(device: &wgpu::Device, size: u32) -> wgpu::TextureView {
     let texture = device.create_texture(&wgpu::TextureDescriptor {
         label: Some("shadow map"),
         size: wgpu::Extent3d {
-            width: SHADOW_MAP_SIZE,
-            height: SHADOW_MAP_SIZE,
+            width: size,
+            height: size,
             depth_or_array_layers: 1,
         },
         mip_level_count: 1,
@@ -107,16 +108,26 @@ fn depth_pipeline(device: &wgpu::Device, layout: &wgpu::BindGroupLayout) -> wgpu
 }
 
 impl ShadowMap {
-    pub(crate) fn new(device: &wgpu::Device) -> ShadowMap {
+    /// The pipeline and sampler, and a map of `size` texels a side.
+    pub(crate) fn new(device: &wgpu::Device, size: u32) -> ShadowMap {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow uniforms"),
             entries: &[uniform_entry()],
         });
         ShadowMap {
-            view: map_view(device),
+            size,
+            view: map_view(device, size),
             sampler: comparison_sampler(device),
             pipeline: depth_pipeline(device, &layout),
             layout,
+        }
+    }
+
+    /// Makes the map `size` texels a side, anew if it is not.
+    pub(crate) fn fit(&mut self, device: &wgpu::Device, size: u32) {
+        if self.size != size {
+            self.view = map_view(device, size);
+            self.size = size;
         }
     }
 
