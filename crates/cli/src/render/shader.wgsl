@@ -57,8 +57,9 @@ fn vs_shadow(@location(0) pos: vec3<f32>) -> @builtin(position) vec4<f32> {
 }
 
 // How much of the key light reaches model point `p` on the side whose normal is `n`
-// (unit, model coordinates): 3×3 comparisons a texel apart, each filtered over 2×2
-// texels by the sampler, so the edge of a shadow is soft and free of steps.
+// (unit, model coordinates): four comparisons half a texel either way, each filtered over
+// 2×2 texels by the sampler, which weighs the 3×3 texels around `p` as a tent (1, 2, 1 in
+// each direction): the edge of a shadow is soft and free of steps for four samples.
 fn key_light_reaching(p: vec3<f32>, n: vec3<f32>) -> f32 {
     if u.shadow.x < 0.5 {
         return 1.0;
@@ -66,14 +67,12 @@ fn key_light_reaching(p: vec3<f32>, n: vec3<f32>) -> f32 {
     let q = u.light_view_proj * vec4<f32>(p + n * u.shadow.y, 1.0);
     let uv = vec2<f32>(0.5 + 0.5 * q.x, 0.5 - 0.5 * q.y);
     let depth = q.z - u.shadow.z;
-    var lit = 0.0;
-    for (var i = -1; i <= 1; i++) {
-        for (var j = -1; j <= 1; j++) {
-            let at = uv + vec2<f32>(f32(i), f32(j)) * u.shadow.w;
-            lit += textureSampleCompareLevel(shadow_map, shadow_sampler, at, depth);
-        }
-    }
-    return lit / 9.0;
+    let h = 0.5 * u.shadow.w;
+    let lit = textureSampleCompareLevel(shadow_map, shadow_sampler, uv + vec2(-h, -h), depth)
+        + textureSampleCompareLevel(shadow_map, shadow_sampler, uv + vec2(h, -h), depth)
+        + textureSampleCompareLevel(shadow_map, shadow_sampler, uv + vec2(-h, h), depth)
+        + textureSampleCompareLevel(shadow_map, shadow_sampler, uv + vec2(h, h), depth);
+    return 0.25 * lit;
 }
 
 @fragment
