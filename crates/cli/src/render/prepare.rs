@@ -125,6 +125,28 @@ fn finite_width(w: f32) -> f32 {
     }
 }
 
+/// The corners of `scene`'s triangles moved by `-centre`, with their normals and, when
+/// `style` asks for it, their contact darkening within the bounding `radius`.
+fn paper(scene: &Scene, style: &Style, centre: V3, radius: f64) -> Vec<MeshVertex> {
+    let p = scene.positions;
+    let normals = corner_normals(p, scene.triangles, scene.sharp);
+    let occlusion = if style.occlusion {
+        corner_occlusion(p, scene.triangles, &normals, radius)
+    } else {
+        vec![1.0; normals.len()]
+    };
+    let corners = scene.triangles.iter().flatten().map(|&i| p[i as usize]);
+    corners
+        .zip(normals)
+        .zip(occlusion)
+        .map(|((q, normal), occlusion)| MeshVertex {
+            pos: to_f32(sub(q, centre)),
+            normal,
+            occlusion,
+        })
+        .collect()
+}
+
 /// A 3D frame of `scene`.
 pub(crate) fn prepare_scene(
     scene: &Scene,
@@ -147,21 +169,7 @@ pub(crate) fn prepare_scene(
     let frame = camera.frame(radius)?;
     let at = |q: V3| to_f32(sub(q, c));
 
-    let normals = corner_normals(p, scene.triangles, scene.sharp);
-    let occlusion = if style.occlusion {
-        corner_occlusion(p, scene.triangles, &normals, radius)
-    } else {
-        vec![1.0; normals.len()]
-    };
-    let mesh = corners()
-        .zip(normals)
-        .zip(occlusion)
-        .map(|((q, normal), occlusion)| MeshVertex {
-            pos: at(q),
-            normal,
-            occlusion,
-        })
-        .collect();
+    let mesh = paper(scene, style, c, radius);
 
     let mut lines: Vec<LineVertex> = Vec::new();
     if style.outline {
