@@ -6,9 +6,11 @@ use super::camera::Camera;
 use super::draw::{check_buffers, encode, scoped};
 use super::error::RenderError;
 use super::gpu::{backend_names, Gpu};
+use super::light::shadow_map_size;
 use super::pipelines::Pipelines;
 use super::prepare::{prepare_diagram, prepare_scene, Prepared};
 use super::scene::{Diagram, Scene};
+use super::shadow::ShadowMap;
 use super::style::{DiagramStyle, Style};
 use super::target::{strip_padding, Attachments, Readback, IMAGE_FORMAT};
 
@@ -20,6 +22,9 @@ pub struct Renderer {
     gpu: Gpu,
     /// Pipelines for each colour format drawn into so far, the image format's first.
     pipelines: Vec<Pipelines>,
+    /// The key light's shadow map, drawn anew for each frame with shadows; kept between
+    /// frames that ask for one of the same size.
+    shadow: ShadowMap,
     /// Kept between frames of one size and format.
     attachments: Option<Attachments>,
     /// Kept between images of one size.
@@ -91,10 +96,12 @@ impl Renderer {
 
     fn on(gpu: Gpu) -> Result<Renderer, RenderError> {
         let pipelines = Pipelines::new(&gpu.device, IMAGE_FORMAT, gpu.samples(IMAGE_FORMAT));
+        let shadow = ShadowMap::new(&gpu.device, shadow_map_size(1, 1));
         gpu.take_errors()?;
         Ok(Renderer {
             gpu,
             pipelines: vec![pipelines],
+            shadow,
             attachments: None,
             readback: None,
         })
@@ -232,11 +239,14 @@ impl Renderer {
             let pipelines = &self.pipelines[k];
             let attachments =
                 attachments_for(&mut self.attachments, &self.gpu.device, size, pipelines);
+            if let Some(side) = frame.shadow_map {
+                self.shadow.fit(&self.gpu.device, side);
+            }
             let mut encoder = self.gpu.device.create_command_encoder(&Default::default());
             encode(
                 &self.gpu.device,
                 &mut encoder,
-                pipelines,
+                (pipelines, &self.shadow),
                 attachments,
                 frame,
                 target.view,
@@ -274,13 +284,16 @@ impl Renderer {
                 .get_or_insert_with(|| Readback::new(device, width, height));
             let attachments =
                 attachments_for(&mut self.attachments, device, (width, height), pipelines);
+            if let Some(side) = frame.shadow_map {
+                self.shadow.fit(device, side);
+            }
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("frame"),
             });
             encode(
                 device,
                 &mut encoder,
-                pipelines,
+                (pipelines, &self.shadow),
                 attachments,
                 frame,
                 &readback.view,
