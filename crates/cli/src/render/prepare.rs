@@ -178,7 +178,9 @@ pub(crate) fn prepare_scene(
     let frame = camera.frame(radius, depth)?;
     let at = |q: V3| to_f32(sub(q, c));
 
-    let mesh = paper(scene, style, c, radius);
+    // The darkening and the shadow belong to the model, not to the view: a zoomed window
+    // (a framing smaller than the model) must not change them.
+    let mesh = paper(scene, style, c, model_r);
 
     let mut lines: Vec<LineVertex> = Vec::new();
     if style.outline {
@@ -219,7 +221,7 @@ pub(crate) fn prepare_scene(
         set_shadow(
             &mut u,
             &frame,
-            radius,
+            depth,
             shadow_map_size(camera.width, camera.height),
         )
     } else {
