@@ -164,6 +164,12 @@ impl View {
                 }
                 Vec::new()
             }
+            Input::Key(AppKey::Letter('f')) if keyboard_free && self.dialog.is_none() => {
+                let camera = self.trackball.camera.clone();
+                let size = [camera.width, camera.height];
+                self.trackball = Trackball::around(camera, snap.frame.positions(), size);
+                Vec::new()
+            }
             Input::Key(k) if keyboard_free && self.dialog.is_none() => self.shortcut(*k),
             Input::Key(_) | Input::Text(_) => Vec::new(),
         }
@@ -271,8 +277,12 @@ impl View {
             t.end
         ));
         let mut time = t.time;
-        let slider = egui::Slider::new(&mut time, t.start..=t.end.max(t.start)).text("s");
-        if ui.add(slider).changed() {
+        let slider = egui::Slider::new(&mut time, t.start..=t.end.max(t.start))
+            .fixed_decimals(3)
+            .text("s");
+        let r = ui.add(slider);
+        // Only a person's change seeks: the slider also reports its own rounding.
+        if r.changed() && (r.dragged() || r.clicked() || r.has_focus()) {
             actions.push(Action::Worker(Command::Seek(time)));
         }
         let play = if p.running {
@@ -283,7 +293,7 @@ impl View {
         if ui.button(play).clicked() {
             actions.push(Action::Worker(Command::Toggle));
         }
-        ui.small("left drag: turn · shift+left: pan · middle drag, wheel: zoom");
+        ui.small("left drag: turn · shift+left: pan · middle drag, wheel: zoom · f: frame");
     }
 
     fn panel(
@@ -342,7 +352,7 @@ impl View {
                 actions.push(Action::Save);
             }
         });
-        ui.small("left drag: turn · shift+left: pan · middle drag, wheel: zoom");
+        ui.small("left drag: turn · shift+left: pan · middle drag, wheel: zoom · f: frame");
         ui.small("right: pick vertex, second vertex: fold, same vertex: pin; edge: new vertex");
         if let Some(e) = &p.error {
             ui.colored_label(egui::Color32::from_rgb(220, 60, 40), e);

@@ -484,3 +484,56 @@ fn a_session_records_free_running_exactly_and_undo_goes_back_to_before_the_last_
     );
     assert_eq!(parse_script(&text, "saved").unwrap(), recorded);
 }
+
+#[test]
+fn a_recording_plays_back_to_its_last_frame_with_the_topology_it_had() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let dir = temp("playback");
+    let st = Command::new(env!("CARGO_BIN_EXE_shellfold"))
+        .args([
+            "run",
+            root.join("assets/valley-fold-in-half.toml")
+                .to_str()
+                .unwrap(),
+        ])
+        .args(["--out", dir.to_str().unwrap(), "--quiet", "--no-png"])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    std::fs::write(
+        dir.join("events.toml"),
+        "size = [400, 300]\n[[event]]\nkind = \"screenshot\"\npath = \"first.png\"\n\
+         [[event]]\nkind = \"key\"\nkey = \"space\"\n[[event]]\nkind = \"wait\"\n\
+         [[event]]\nkind = \"screenshot\"\npath = \"last.png\"\n[[event]]\nkind = \"quit\"\n",
+    )
+    .unwrap();
+    let rec = dir.join("valley-fold-in-half.mcap");
+    let recorded = shellfold_cli::record::Recorded::read(&rec).unwrap();
+    assert!(
+        recorded.topologies.len() >= 2,
+        "the recording must change topology (its fold's cut)"
+    );
+    let x = Xvfb::start();
+    let out = x.view(&[
+        rec.to_str().unwrap(),
+        "--replay",
+        dir.join("events.toml").to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (first, last) = (png(&dir.join("first.png")), png(&dir.join("last.png")));
+    assert!(
+        differing(&first, &last) > 400 * 300 / 100,
+        "playback did not reach the folded frames"
+    );
+    assert!(
+        last.pixels()
+            .filter(|p| p.0[0] > 150 && p.0[1] < 120)
+            .count()
+            > 200,
+        "no paper in the last frame"
+    );
+}
