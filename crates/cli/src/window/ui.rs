@@ -308,52 +308,65 @@ impl View {
         }
         let s = &p.snapshot;
         ui.label(format!(
-            "{}   t = {:.3} s",
+            "{} · t = {:.3} s · Newton {}",
             if p.running { "running" } else { "paused" },
-            s.time
+            s.time,
+            s.newton
         ));
-        ui.label(format!(
-            "Newton {}   energy {:.4e} J   contacts {}",
-            s.newton, s.energy, s.contacts
-        ));
-        ui.label(format!(
-            "queued steps {}   pins {}",
+        ui.small(format!(
+            "energy {:.3e} J · contacts {} · queued {} · pins {}",
+            s.energy,
+            s.contacts,
             s.queued,
             s.pinned.len()
         ));
         ui.horizontal(|ui| {
-            let run = if p.running {
-                "Pause (space)"
-            } else {
-                "Run (space)"
-            };
-            if ui.button(run).clicked() {
-                actions.push(Action::Worker(Command::Toggle));
+            let run = if p.running { "Pause" } else { "Run" };
+            let buttons = [
+                (run, "space: run or pause", Some(Command::Toggle)),
+                ("Step", "n: one time step", Some(Command::StepOnce)),
+                (
+                    "Play",
+                    "r: run the queued steps, then pause",
+                    Some(Command::RunQueued),
+                ),
+                (
+                    "Settle",
+                    "s: queue a settle (until at rest)",
+                    Some(Command::Push(settle_step())),
+                ),
+                (
+                    "Undo",
+                    "u: undo the last fold",
+                    s.can_undo.then_some(Command::Undo),
+                ),
+            ];
+            for (label, hint, command) in buttons {
+                let enabled = command.is_some();
+                let b = ui
+                    .add_enabled(enabled, egui::Button::new(label).small())
+                    .on_hover_text(hint);
+                if let (true, Some(c)) = (b.clicked(), command) {
+                    if matches!(c, Command::Undo) {
+                        self.selected = None;
+                    }
+                    actions.push(Action::Worker(c));
+                }
             }
-            if ui.button("Step (n)").clicked() {
-                actions.push(Action::Worker(Command::StepOnce));
-            }
-            if ui.button("Play queued (r)").clicked() {
-                actions.push(Action::Worker(Command::RunQueued));
-            }
-        });
-        ui.horizontal(|ui| {
-            if ui.button("Settle (s)").clicked() {
-                actions.push(Action::Worker(Command::Push(settle_step())));
-            }
-            if ui
-                .add_enabled(s.can_undo, egui::Button::new("Undo fold (u)"))
+            let save = ui.add(egui::Button::new("Save").small());
+            if save
+                .on_hover_text(format!("w: save the script as {save_name}"))
                 .clicked()
             {
-                self.selected = None;
-                actions.push(Action::Worker(Command::Undo));
-            }
-            if ui.button(format!("Save {save_name} (w)")).clicked() {
                 actions.push(Action::Save);
             }
         });
-        ui.small("left drag: turn · shift+left: pan · middle drag, wheel: zoom · f: frame");
-        ui.small("right: pick vertex, second vertex: fold, same vertex: pin; edge: new vertex");
+        ui.collapsing("Mouse and keys", |ui| {
+            ui.small("left drag: turn · shift+left drag: pan · middle drag, wheel: zoom");
+            ui.small("right click: pick a vertex; a second vertex: fold through both;");
+            ui.small("the same vertex again: pin or release it; an edge: a new vertex there");
+            ui.small("f: frame the model · space, n, r, s, u, w: the buttons · q: quit");
+        });
         if let Some(e) = &p.error {
             ui.colored_label(egui::Color32::from_rgb(220, 60, 40), e);
         }
