@@ -73,6 +73,8 @@ struct App {
     sent: u64,
     outcome: Result<u8, CliError>,
     stats: FrameStats,
+    /// Frames drawn so far (a replay starts once the panel has been laid out once).
+    frames: u64,
 }
 
 /// Opens the window on `source` and runs until it is closed. Returns the exit status.
@@ -100,6 +102,7 @@ pub fn run(source: Source, opts: Options) -> Result<u8, CliError> {
         sent: 0,
         outcome: Ok(0),
         stats: FrameStats::default(),
+        frames: 0,
     };
     event_loop
         .run_app(&mut app)
@@ -242,7 +245,7 @@ impl App {
     fn replay_step(&mut self, el: &ActiveEventLoop) -> (Vec<Input>, Option<PathBuf>) {
         let p = self.published();
         let sent = self.sent;
-        let Some(r) = self.replay.as_mut() else {
+        let Some(r) = self.replay.as_mut().filter(|_| self.frames > 0) else {
             return (Vec::new(), None);
         };
         if r.current.is_none() {
@@ -352,6 +355,7 @@ impl App {
         }
         self.stats
             .frame(started.elapsed(), &snap, published.running);
+        self.frames += 1;
         for a in actions {
             match a {
                 Action::Worker(c) => {

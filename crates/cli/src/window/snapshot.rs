@@ -62,3 +62,28 @@ impl Snapshot {
         }
     }
 }
+
+impl Snapshot {
+    /// Where the flat sheet's point `uv` is now: interpolated in the face that holds it.
+    pub fn point_at_uv(&self, uv: [f64; 2]) -> Option<[f64; 3]> {
+        let p = self.frame.positions();
+        self.frame.triangles().iter().find_map(|t| {
+            let [a, b, c] = t.map(|v| self.uv.get(v as usize).copied());
+            let (a, b, c) = (a?, b?, c?);
+            let det = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+            if det.abs() <= f64::MIN_POSITIVE {
+                return None;
+            }
+            let v = ((uv[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (uv[1] - a[1])) / det;
+            let w = ((b[0] - a[0]) * (uv[1] - a[1]) - (uv[0] - a[0]) * (b[1] - a[1])) / det;
+            let tol = -1e-9;
+            if v < tol || w < tol || 1.0 - v - w < tol {
+                return None;
+            }
+            let q = t.map(|i| p[i as usize]);
+            Some(std::array::from_fn(|k| {
+                q[0][k] + v * (q[1][k] - q[0][k]) + w * (q[2][k] - q[0][k])
+            }))
+        })
+    }
+}

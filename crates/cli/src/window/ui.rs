@@ -61,6 +61,9 @@ pub struct View {
     cursor: Option<[f64; 2]>,
     drag: Option<Drag>,
     selected: Option<Pick>,
+    /// What a right click would pick now (shown before the click), and on which snapshot.
+    hover: Option<Pick>,
+    hover_on: Option<Arc<Snapshot>>,
     dialog: Option<FoldDialog>,
     /// Where egui's panel and windows were last frame (pixels): input there is theirs.
     egui_rects: Vec<egui::Rect>,
@@ -79,6 +82,8 @@ impl View {
             cursor: None,
             drag: None,
             selected: None,
+            hover: None,
+            hover_on: None,
             dialog: None,
             egui_rects: Vec::new(),
             picker: None,
@@ -118,6 +123,15 @@ impl View {
         self.picker.as_ref()?.1.pick(&projector, at[0], at[1])
     }
 
+    /// What the cursor would pick on `snap` (nothing while dragging or over the panel).
+    fn update_hover(&mut self, snap: &Arc<Snapshot>) {
+        self.hover = match self.cursor {
+            Some(p) if self.drag.is_none() && !self.over_egui(p) => self.pick(snap, p),
+            _ => None,
+        };
+        self.hover_on = Some(Arc::clone(snap));
+    }
+
     /// Handles one input; `keyboard_free`: egui has no text field focused.
     pub fn input(&mut self, i: &Input, snap: &Arc<Snapshot>, keyboard_free: bool) -> Vec<Action> {
         match i {
@@ -133,6 +147,7 @@ impl View {
                     }
                 }
                 self.cursor = Some(*p);
+                self.update_hover(snap);
                 Vec::new()
             }
             Input::Button {
@@ -254,6 +269,17 @@ impl View {
         save_name: &str,
     ) -> Vec<Action> {
         let mut actions = Vec::new();
+        // While running the sheet moves every step: no hover then (a pick per step would
+        // rebuild the picking tree each frame); once paused, it follows the sheet.
+        if published.running {
+            self.hover = None;
+        } else if !self
+            .hover_on
+            .as_ref()
+            .is_some_and(|s| Arc::ptr_eq(s, &published.snapshot))
+        {
+            self.update_hover(&published.snapshot);
+        }
         self.egui_rects.clear();
         let panel = egui::Window::new("shellfold")
             .default_pos(egui::pos2(8.0, 8.0))
@@ -459,6 +485,34 @@ impl View {
         }
         if let Some(q) = self.selected.and_then(|s| at(s.point)) {
             painter.circle_stroke(q, 7.0, egui::Stroke::new(2.5, SELECT_COLOR));
+        }
+        let Some(h) = self.hover.filter(|_| self.dialog.is_none()) else {
+            return;
+        };
+        let white = egui::Color32::WHITE;
+        match (h.hit, self.selected) {
+            (Hit::Vertex(v), Some(s)) if s.hit != Hit::Vertex(v) => {
+                // The fold this click would make: the line through both, to the outline.
+                let (a, b) = extend_to_outline(s.material, h.material, &snap.outline_uv);
+                let ends = [a, b].map(|uv| snap.point_at_uv(uv).and_then(at));
+                if let [Some(a), Some(b)] = ends {
+                    painter.line_segment([a, b], egui::Stroke::new(2.0, SELECT_COLOR));
+                }
+                if let Some(q) = at(h.point) {
+                    painter.circle_stroke(q, 9.0, egui::Stroke::new(1.5, white));
+                }
+            }
+            (Hit::Vertex(_), _) => {
+                if let Some(q) = at(h.point) {
+                    painter.circle_stroke(q, 9.0, egui::Stroke::new(1.5, white));
+                }
+            }
+            (Hit::Edge { .. }, _) => {
+                if let Some(q) = at(h.point) {
+                    painter.circle(q, 3.0, white, egui::Stroke::new(1.0, egui::Color32::BLACK));
+                }
+            }
+            (Hit::Face(_), _) => {}
         }
     }
 }
