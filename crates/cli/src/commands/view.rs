@@ -39,6 +39,10 @@ pub struct Args {
     /// Write the final state as FOLD (crease pattern and folded frame) when the window closes.
     #[arg(long, value_name = "FILE.fold")]
     pub export: Option<PathBuf>,
+    /// Record the session as MCAP when the window closes: its script run as `shellfold run`
+    /// runs it, so the recording is the one `run` would write, frame for frame.
+    #[arg(long, value_name = "FILE.mcap")]
+    pub record: Option<PathBuf>,
     /// Replay timed input events from this file instead of a person's (see docs).
     #[arg(long, value_name = "EVENTS.toml")]
     pub replay: Option<PathBuf>,
@@ -89,15 +93,20 @@ fn open(args: &Args) -> Result<(Source, ViewSpec, String), CliError> {
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase());
     if ext.as_deref() == Some("mcap") {
+        if args.save.is_some() || args.record.is_some() || args.export.is_some() {
+            return Err(CliError::bad_input(format!(
+                "{name}: --save, --record and --export are for folding sessions, not for playing a recording"
+            )));
+        }
         let rec = Recorded::read(path).map_err(CliError::bad_input)?;
         let view = rec.view.clone();
         return Ok((Source::Playback(Playback::new(rec)), view, name));
     }
     if shell_core::script::is_pattern(path) {
-        if args.save.is_some() {
+        if args.save.is_some() || args.record.is_some() {
             return Err(CliError::bad_input(format!(
-                "{name}: --save: a crease pattern's session cannot be saved as a fold script \
-                 (scripts describe rectangular sheets); open a script or a blank sheet"
+                "{name}: --save, --record: a crease pattern's session cannot be saved as a fold \
+                 script (scripts describe rectangular sheets); open a script or a blank sheet"
             )));
         }
         let s = pattern_session(path)?;
@@ -124,7 +133,18 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<u8, CliError> {
         .map(Replay::read)
         .transpose()
         .map_err(CliError::bad_input)?;
+    if let Some(r) = &args.record {
+        if r.extension()
+            .is_none_or(|e| !e.eq_ignore_ascii_case("mcap"))
+        {
+            return Err(CliError::bad_input(format!(
+                "--record {}: the recording's name must end in .mcap",
+                r.display()
+            )));
+        }
+    }
     let (source, spec, name) = open(args)?;
+    let record_dir = args.record.as_ref().map(|r| r.with_extension("mcap.view"));
     let size = replay.as_ref().and_then(|r| r.size).unwrap_or(DEFAULT_SIZE);
     let snap = source.published().snapshot;
     let trackball = Trackball::around(spec.camera(), snap.frame.positions(), size);
@@ -136,8 +156,17 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<u8, CliError> {
         save: args.save.clone(),
         export: args.export.clone(),
         stats: args.stats.clone(),
+        script_copy: record_dir.as_ref().map(|d| d.join("session.toml")),
     };
+    if let Some(d) = &record_dir {
+        std::fs::create_dir_all(d)
+            .map_err(|e| CliError::bad_input(format!("{}: {e}", d.display())))?;
+    }
     let code = app::run(source, opts)?;
+    if let (Some(rec), Some(dir)) = (&args.record, &record_dir) {
+        record(rec, dir)?;
+        let _ = writeln!(out, "wrote {}", rec.display());
+    }
     if let Some(p) = &args.save {
         let _ = writeln!(out, "wrote {}", p.display());
     }
@@ -145,4 +174,38 @@ pub fn run(args: &Args, out: &mut dyn Write) -> Result<u8, CliError> {
         let _ = writeln!(out, "wrote {}", p.display());
     }
     Ok(code)
+}
+
+/// Records the session saved in `dir/session.toml` to `rec`, as `shellfold run` would, and
+/// removes `dir`.
+fn record(rec: &Path, dir: &Path) -> Result<(), CliError> {
+    let script = dir.join("session.toml");
+    let (mut sink, mut err) = (Vec::new(), Vec::new());
+    let args = [
+        "shellfold".as_ref(),
+        "run".as_ref(),
+        script.as_os_str(),
+        "--out".as_ref(),
+        dir.as_os_str(),
+        "--quiet".as_ref(),
+        "--no-png".as_ref(),
+    ];
+    let code = crate::run(args, &mut sink, &mut err);
+    let made = dir.join("session.mcap");
+    let moved = std::fs::rename(&made, rec);
+    let _ = std::fs::remove_dir_all(dir);
+    if code != 0 {
+        return Err(CliError {
+            message: format!(
+                "--record {}: running the session failed: {}",
+                rec.display(),
+                String::from_utf8_lossy(&err).trim()
+            ),
+            status: code,
+        });
+    }
+    moved.map_err(|e| CliError {
+        message: format!("--record {}: {e}", rec.display()),
+        status: crate::EXIT_FAILED,
+    })
 }

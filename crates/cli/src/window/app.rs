@@ -37,6 +37,8 @@ pub struct Options {
     pub save: Option<PathBuf>,
     /// Where the final state goes as FOLD on exit.
     pub export: Option<PathBuf>,
+    /// Where the script also goes on exit (for the recording `--record` makes of it).
+    pub script_copy: Option<PathBuf>,
     /// Write frame times and fold latency here (JSON) on exit, and print them.
     pub stats: Option<PathBuf>,
 }
@@ -391,6 +393,11 @@ impl App {
             }
             if let Some(path) = &self.opts.export {
                 if let Err(e) = source.export(path) {
+                    self.outcome = Err(failed(e));
+                }
+            }
+            if let Some(path) = &self.opts.script_copy {
+                if let Err(e) = source.save(path) {
                     self.outcome = Err(failed(e));
                 }
             }

@@ -188,6 +188,7 @@ fn a_replayed_session_folds_pins_and_saves_a_script_that_run_repeats_bit_for_bit
     let x = Xvfb::start();
     let saved = dir.join("session.toml");
     let shown = dir.join("shown.fold");
+    let recorded = dir.join("session.mcap");
     let out = x.view(&[
         "--replay",
         dir.join("events.toml").to_str().unwrap(),
@@ -195,6 +196,8 @@ fn a_replayed_session_folds_pins_and_saves_a_script_that_run_repeats_bit_for_bit
         saved.to_str().unwrap(),
         "--export",
         shown.to_str().unwrap(),
+        "--record",
+        recorded.to_str().unwrap(),
     ]);
     assert!(
         out.status.success(),
@@ -338,6 +341,25 @@ fn without_a_display_the_viewer_says_so_and_exits_3() {
 }
 
 #[test]
+fn without_a_graphics_adapter_the_viewer_says_so_and_exits_3() {
+    let x = Xvfb::start();
+    // Metal does not exist here: no adapter can draw into the window.
+    let out = Command::new(env!("CARGO_BIN_EXE_shellfold"))
+        .arg("view")
+        .env("DISPLAY", &x.display)
+        .env("WGPU_BACKEND", "metal")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert!(
+        err.contains("mesa-vulkan-drivers") || err.contains("cannot draw into the window"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
 fn resizing_and_closing_mid_step_end_cleanly_and_keep_the_script() {
     let dir = temp("midstep");
     let script = dir.join("long.toml");
@@ -385,12 +407,7 @@ fn the_viewer_opens_every_asset_a_pattern_and_a_recording() {
     .unwrap();
     let rec_dir = dir.join("run");
     let st = Command::new(env!("CARGO_BIN_EXE_shellfold"))
-        .args([
-            "run",
-            root.join("assets/valley-fold-in-half.toml")
-                .to_str()
-                .unwrap(),
-        ])
+        .args(["run", root.join("assets").to_str().unwrap()])
         .args(["--out", rec_dir.to_str().unwrap(), "--quiet", "--no-png"])
         .status()
         .unwrap();
@@ -400,9 +417,17 @@ fn the_viewer_opens_every_asset_a_pattern_and_a_recording() {
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
+    let scripts = inputs.len();
     inputs.sort();
     inputs.push(root.join("assets/patterns/origami-simulator/bird-base.fold"));
-    inputs.push(rec_dir.join("valley-fold-in-half.mcap"));
+    let mut recordings: Vec<PathBuf> = std::fs::read_dir(&rec_dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "mcap"))
+        .collect();
+    recordings.sort();
+    assert_eq!(recordings.len(), scripts, "one recording per asset");
+    inputs.extend(recordings);
     let x = Xvfb::start();
     for input in &inputs {
         let shot = dir.join("shot.png");

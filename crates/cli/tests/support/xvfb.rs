@@ -11,7 +11,8 @@ pub const VIEW_LIMIT: Duration = Duration::from_secs(300);
 /// An X server of the test's own, stopped when dropped.
 pub struct Xvfb {
     child: Child,
-    display: String,
+    /// Its display name, e.g. `:231`.
+    pub display: String,
 }
 
 impl Xvfb {
