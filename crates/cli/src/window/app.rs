@@ -18,6 +18,7 @@ use crate::{CliError, EXIT_FAILED, EXIT_NO_IMAGES};
 use super::capture::{Capture, CAPTURE_FORMAT};
 use super::input::{egui_events, inputs_of, AppKey, Input};
 use super::replay::{Button, Replay, ReplayEvent, DEFAULT_SIZE};
+use super::snapshot::Snapshot;
 use super::source::Source;
 use super::stats::FrameStats;
 use super::ui::{Action, View};
@@ -42,6 +43,9 @@ pub struct Options {
     /// Write frame times and fold latency here (JSON) on exit, and print them.
     pub stats: Option<PathBuf>,
 }
+
+/// Where Save writes without `--save`.
+pub const DEFAULT_SAVE: &str = "shellfold-view.toml";
 
 /// The wake-up the worker sends after publishing.
 #[derive(Debug, Clone, Copy)]
@@ -327,7 +331,7 @@ impl App {
             .save
             .as_ref()
             .and_then(|p| p.file_name())
-            .map_or("shellfold-view.toml".to_string(), |n| {
+            .map_or(DEFAULT_SAVE.to_string(), |n| {
                 n.to_string_lossy().into_owned()
             });
         let view = &mut self.opts.view;
@@ -358,11 +362,16 @@ impl App {
         self.stats
             .frame(started.elapsed(), &snap, published.running);
         self.frames += 1;
+        self.act(el, actions, &snap);
+    }
+
+    /// Carries out what input or the panel asked, on the state `snap` showed.
+    fn act(&mut self, el: &ActiveEventLoop, actions: Vec<Action>, snap: &Snapshot) {
         for a in actions {
             match a {
                 Action::Worker(c) => {
                     if matches!(c, Command::Push(shell_core::script::Step::Fold(_))) {
-                        self.stats.fold_sent(&snap);
+                        self.stats.fold_sent(snap);
                     }
                     self.send(c);
                 }
@@ -371,7 +380,7 @@ impl App {
                         .opts
                         .save
                         .clone()
-                        .unwrap_or_else(|| PathBuf::from("shellfold-view.toml"));
+                        .unwrap_or_else(|| PathBuf::from(DEFAULT_SAVE));
                     self.opts.view.status = match self.source.as_ref().map(|s| s.save(&path)) {
                         Some(Ok(())) => format!("saved {}", path.display()),
                         Some(Err(e)) => e,
@@ -413,7 +422,7 @@ fn draw(
     g: &mut Gfx,
     style: &Style,
     view: &View,
-    snap: &super::snapshot::Snapshot,
+    snap: &Snapshot,
     out: &egui::FullOutput,
     screenshot: Option<&std::path::Path>,
 ) -> Result<(), String> {
@@ -658,24 +667,7 @@ impl ApplicationHandler<Wake> for App {
                 .as_ref()
                 .is_some_and(|g| g.egui.egui_wants_keyboard_input());
             let actions = self.opts.view.input(&i, &snap, keyboard_free);
-            for a in actions {
-                match a {
-                    Action::Worker(c) => self.send(c),
-                    Action::Save => {
-                        let path = self
-                            .opts
-                            .save
-                            .clone()
-                            .unwrap_or_else(|| PathBuf::from("shellfold-view.toml"));
-                        self.opts.view.status = match self.source.as_ref().map(|s| s.save(&path)) {
-                            Some(Ok(())) => format!("saved {}", path.display()),
-                            Some(Err(e)) => e,
-                            None => String::new(),
-                        };
-                    }
-                    Action::Quit => self.close(el),
-                }
-            }
+            self.act(el, actions, &snap);
         }
     }
 

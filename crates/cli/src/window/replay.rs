@@ -127,6 +127,17 @@ pub enum ReplayEvent {
     Quit,
 }
 
+/// A press comes a frame after the cursor got there, as a person's does: egui clicks only
+/// what the pointer hovered in the frame before.
+fn hover_first(e: ReplayEvent) -> Vec<ReplayEvent> {
+    let at = match &e {
+        ReplayEvent::Click { at, .. } | ReplayEvent::Scroll { at, .. } => *at,
+        ReplayEvent::Drag { from, .. } => *from,
+        _ => return vec![e],
+    };
+    vec![ReplayEvent::Move { at }, e]
+}
+
 fn right() -> Button {
     Button::Right
 }
@@ -168,6 +179,7 @@ impl Replay {
                 return Err(format!("{name}: size {s:?} out of 1..8192"));
             }
         }
+        r.events = r.events.into_iter().flat_map(hover_first).collect();
         Ok(r)
     }
 }
