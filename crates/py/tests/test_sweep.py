@@ -63,6 +63,10 @@ GRID: Dict[str, List[Any]] = {"fold_percent": [50, 100], "paper.material": ["kam
 # A point of BASE that would take about two minutes: three million steps of 0.1 ms.
 LONG: Dict[str, Any] = {"solver.dt": 1e-4, "step.2.duration": 300.0}
 
+# How long cancelled points may take to stop (seconds): a liveness bound, far below the
+# minutes a LONG point would run.
+STOP_LIMIT = 60.0
+
 ENERGIES = [f"energy_{k}" for k in shellfold._sweep.ENERGY_KINDS]
 
 
@@ -274,14 +278,15 @@ def test_cancelling_on_the_cluster_keeps_the_finished_rows_and_frees_the_workers
         time.sleep(0.05)
     assert busy(client) > 0
     stream.close()
-    # ... and stop within a second of the cancellation.
-    deadline = time.monotonic() + 5
+    # ... and stop once cancelled (they look every half second). The bound is for liveness,
+    # not speed: under the full suite's load a stop once took more than 5 s.
+    deadline = time.monotonic() + STOP_LIMIT
     while busy(client) > 0 and time.monotonic() < deadline:
         time.sleep(0.05)
     assert busy(client) == 0
     assert sorted(r["point"] for r in rows) == [0, 1]
     assert all(r["status"] == "ok" for r in rows)
-    assert time.monotonic() - start < 20
+    assert time.monotonic() - start < 20 + STOP_LIMIT
 
     # Ctrl-C while sweep() waits: the finished rows come back as the table.
     def interrupt(row: Dict[str, Any]) -> None:
@@ -290,7 +295,7 @@ def test_cancelling_on_the_cluster_keeps_the_finished_rows_and_frees_the_workers
     df = shellfold.sweep(base, grid, client=client, on_row=interrupt, progress=False)
     assert not df.attrs["complete"] and df.attrs["points"] == len(grid)
     assert len(df) == 1 and df["status"][0] == "ok" and df["point"][0] in (0, 1)
-    deadline = time.monotonic() + 5
+    deadline = time.monotonic() + STOP_LIMIT
     while busy(client) > 0 and time.monotonic() < deadline:
         time.sleep(0.05)
     assert busy(client) == 0
