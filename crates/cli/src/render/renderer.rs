@@ -300,39 +300,105 @@ impl Renderer {
             );
             readback.copy(&mut encoder);
             let index = self.gpu.queue.submit([encoder.finish()]);
-            let (tx, rx) = std::sync::mpsc::channel();
-            readback
-                .buffer
-                .slice(..)
-                .map_async(wgpu::MapMode::Read, move |r| {
-                    let _ = tx.send(r);
-                });
-            let polled = device.poll(wgpu::PollType::Wait {
-                submission_index: Some(index),
-                timeout: None,
-            });
-            (polled, rx)
+            request_map(device, readback, index)
         })?;
-        polled.map_err(|e| RenderError::Device(e.to_string()))?;
-        match mapped.try_recv() {
-            Ok(Ok(())) => {}
-            Ok(Err(e)) => return Err(RenderError::Readback(e.to_string())),
-            Err(_) => return Err(RenderError::Readback("the buffer was never mapped".into())),
-        }
         let readback = self
             .readback
             .as_ref()
             .ok_or_else(|| RenderError::Readback("the readback buffer is gone".into()))?;
-        let pixels = readback
-            .buffer
-            .slice(..)
-            .get_mapped_range()
-            .map(|view| strip_padding(&view, width, height, readback.padded_row))
-            .map_err(|e| RenderError::Readback(e.to_string()));
-        readback.buffer.unmap();
-        image::RgbaImage::from_raw(width, height, pixels?)
-            .ok_or_else(|| RenderError::Readback("frame has the wrong size".into()))
+        finish_map(readback, polled, &mapped)
     }
+
+    /// A texture of the image format, `width`×`height`, to draw into (a frame with
+    /// [`Renderer::render_to`] and its [`Capture::target`], then anything else on the
+    /// renderer's device, a window's panel say) and read back as an image: a screenshot of
+    /// what a window shows, on drivers whose surface textures cannot be read.
+    pub fn capture(&self, width: u32, height: u32) -> Capture {
+        Capture {
+            readback: Readback::new(&self.gpu.device, width, height),
+        }
+    }
+
+    /// The image drawn into `capture` so far (after the work drawing it was submitted).
+    ///
+    /// # Errors
+    /// [`RenderError::Device`] and [`RenderError::Readback`] when the device fails.
+    pub fn read_capture(&self, capture: &Capture) -> Result<image::RgbaImage, RenderError> {
+        let device = &self.gpu.device;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("capture"),
+        });
+        capture.readback.copy(&mut encoder);
+        let index = self.gpu.queue.submit([encoder.finish()]);
+        let (polled, mapped) = request_map(device, &capture.readback, index);
+        finish_map(&capture.readback, polled, &mapped)
+    }
+}
+
+/// A texture drawn into and read back as an image ([`Renderer::capture`]).
+pub struct Capture {
+    readback: Readback,
+}
+
+impl Capture {
+    /// The format of a capture's texture (and of images): what a UI drawn into it must use.
+    pub const FORMAT: wgpu::TextureFormat = IMAGE_FORMAT;
+
+    /// Where to draw: the capture's texture, of the image format.
+    pub fn target(&self) -> ViewTarget<'_> {
+        ViewTarget {
+            view: &self.readback.view,
+            format: IMAGE_FORMAT,
+            width: self.readback.width,
+            height: self.readback.height,
+        }
+    }
+}
+
+type Mapped = std::sync::mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>;
+
+/// Asks for `readback`'s buffer once submission `index` is done, and waits for it.
+fn request_map(
+    device: &wgpu::Device,
+    readback: &Readback,
+    index: wgpu::SubmissionIndex,
+) -> (Result<wgpu::PollStatus, wgpu::PollError>, Mapped) {
+    let (tx, rx) = std::sync::mpsc::channel();
+    readback
+        .buffer
+        .slice(..)
+        .map_async(wgpu::MapMode::Read, move |r| {
+            let _ = tx.send(r);
+        });
+    let polled = device.poll(wgpu::PollType::Wait {
+        submission_index: Some(index),
+        timeout: None,
+    });
+    (polled, rx)
+}
+
+/// The image in `readback`'s mapped buffer; unmaps it.
+fn finish_map(
+    readback: &Readback,
+    polled: Result<wgpu::PollStatus, wgpu::PollError>,
+    mapped: &Mapped,
+) -> Result<image::RgbaImage, RenderError> {
+    polled.map_err(|e| RenderError::Device(e.to_string()))?;
+    match mapped.try_recv() {
+        Ok(Ok(())) => {}
+        Ok(Err(e)) => return Err(RenderError::Readback(e.to_string())),
+        Err(_) => return Err(RenderError::Readback("the buffer was never mapped".into())),
+    }
+    let (width, height) = (readback.width, readback.height);
+    let pixels = readback
+        .buffer
+        .slice(..)
+        .get_mapped_range()
+        .map(|view| strip_padding(&view, width, height, readback.padded_row))
+        .map_err(|e| RenderError::Readback(e.to_string()));
+    readback.buffer.unmap();
+    image::RgbaImage::from_raw(width, height, pixels?)
+        .ok_or_else(|| RenderError::Readback("frame has the wrong size".into()))
 }
 
 /// The attachments in `slot` when they fit a `size` frame drawn with `pipelines`, else new

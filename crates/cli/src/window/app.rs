@@ -12,10 +12,9 @@ use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, EventLoopProxy}
 use winit::keyboard::{Key, NamedKey};
 use winit::window::{Window, WindowId};
 
-use crate::render::{wgpu, Renderer, Style, ViewTarget};
+use crate::render::{wgpu, Capture, Renderer, Style, ViewTarget};
 use crate::{CliError, EXIT_FAILED, EXIT_NO_IMAGES};
 
-use super::capture::{Capture, CAPTURE_FORMAT};
 use super::input::{egui_events, inputs_of, AppKey, Input};
 use super::replay::{Button, Replay, ReplayEvent, DEFAULT_SIZE};
 use super::snapshot::Snapshot;
@@ -219,7 +218,8 @@ impl App {
             ..egui_wgpu::RendererOptions::default()
         };
         let egui_renderer = egui_wgpu::Renderer::new(renderer.device(), format, options);
-        let capture_renderer = egui_wgpu::Renderer::new(renderer.device(), CAPTURE_FORMAT, options);
+        let capture_renderer =
+            egui_wgpu::Renderer::new(renderer.device(), Capture::FORMAT, options);
         Ok(Gfx {
             window,
             surface,
@@ -441,28 +441,22 @@ fn draw(
         size_in_pixels: [w, h],
         pixels_per_point: out.pixels_per_point,
     };
-    let scene = snap.frame.scene();
-    let camera = &view.trackball.camera;
+    let parts = FrameParts {
+        scene: snap.frame.scene(),
+        style,
+        camera: &view.trackball.camera,
+        jobs: &jobs,
+        screen: &screen,
+    };
     if let Some(path) = screenshot {
-        let cap = Capture::new(g.renderer.device(), w, h);
-        let target = ViewTarget {
-            view: &cap.view,
-            format: CAPTURE_FORMAT,
-            width: w,
-            height: h,
-        };
-        g.renderer
-            .render_to(&scene, style, camera, &target)
-            .map_err(|e| e.to_string())?;
-        paint_egui(
+        let cap = g.renderer.capture(w, h);
+        paint(
+            &mut g.renderer,
             &mut g.capture_renderer,
-            &device,
-            &queue,
-            &cap.view,
-            &jobs,
-            &screen,
-        );
-        let img = cap.read(&device, &queue).map_err(|e| e.to_string())?;
+            &cap.target(),
+            &parts,
+        )?;
+        let img = g.renderer.read_capture(&cap).map_err(|e| e.to_string())?;
         crate::render::save_png(&img, path).map_err(|e| e.to_string())?;
     }
     let frame = match g.surface.get_current_texture() {
@@ -482,19 +476,41 @@ fn draw(
         width: w,
         height: h,
     };
-    g.renderer
-        .render_to(&scene, style, camera, &target)
-        .map_err(|e| e.to_string())?;
-    paint_egui(
-        &mut g.egui_renderer,
-        &device,
-        &queue,
-        &tex_view,
-        &jobs,
-        &screen,
-    );
+    paint(&mut g.renderer, &mut g.egui_renderer, &target, &parts)?;
     g.window.pre_present_notify();
     queue.present(frame);
+    Ok(())
+}
+
+/// What one frame draws: the sheet and the panel.
+struct FrameParts<'a> {
+    scene: crate::render::Scene<'a>,
+    style: &'a Style,
+    camera: &'a crate::render::Camera,
+    jobs: &'a [egui::ClippedPrimitive],
+    screen: &'a egui_wgpu::ScreenDescriptor,
+}
+
+/// Draws the sheet into `target`, then the panel over it.
+fn paint(
+    renderer: &mut Renderer,
+    egui_renderer: &mut egui_wgpu::Renderer,
+    target: &ViewTarget,
+    parts: &FrameParts,
+) -> Result<(), String> {
+    renderer
+        .render_to(&parts.scene, parts.style, parts.camera, target)
+        .map_err(|e| e.to_string())?;
+    let device = renderer.device().clone();
+    let queue = renderer.queue().clone();
+    paint_egui(
+        egui_renderer,
+        &device,
+        &queue,
+        target.view,
+        parts.jobs,
+        parts.screen,
+    );
     Ok(())
 }
 

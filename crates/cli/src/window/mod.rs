@@ -8,12 +8,10 @@
 //! Inside: [`session`] (the script being written and its simulation, no window),
 //! [`snapshot`] (what a frame shows), [`worker`] (the thread), [`playback`] (recordings),
 //! [`source`] (either), [`pick`] and [`trackball`] (the view's geometry), [`input`] and
-//! [`replay`] (events, a person's or a file's), [`ui`] (panel, dialog, marks), [`capture`]
-//! (screenshots), [`stats`] (frame times), [`save`] (the script as TOML) and [`app`] (the
+//! [`replay`] (events, a person's or a file's), [`ui`] (panel, dialog, marks), [`stats`] (frame times), [`save`] (the script as TOML) and [`app`] (the
 //! window and its frame loop).
 
 pub mod app;
-pub mod capture;
 pub mod input;
 pub mod pick;
 pub mod playback;
