@@ -37,6 +37,7 @@ mod target;
 pub use camera::{Camera, Framing, Projection, Projector, Ray};
 pub use error::RenderError;
 pub use output::{encode_png, save_png, write_animation};
+pub(crate) use prepare::bounds;
 pub use renderer::{Capture, Renderer, ViewTarget};
 pub use scene::{Diagram, DiagramLine, Line, LineKind, Scene};
 pub use style::{DiagramStyle, Style};

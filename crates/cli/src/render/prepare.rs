@@ -64,7 +64,7 @@ fn check_finite(what: &str, mut points: impl Iterator<Item = V3>) -> Result<(), 
 
 /// Centre of the bounding box of `points` and the radius of the sphere around it holding
 /// them all (1 for a single point, so framing still works).
-fn bounds(points: impl Iterator<Item = V3> + Clone) -> (V3, f64) {
+pub(crate) fn bounds(points: impl Iterator<Item = V3> + Clone) -> (V3, f64) {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
     for p in points.clone() {

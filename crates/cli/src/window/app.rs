@@ -629,7 +629,8 @@ impl ApplicationHandler<Wake> for App {
             }
             WindowEvent::RedrawRequested => {
                 self.frame(el);
-                let playing = self.published().timeline.is_some() && self.published().running;
+                let p = self.published();
+                let playing = p.timeline.is_some() && p.running;
                 if self.replay.is_some() || playing {
                     if let Some(g) = &self.gfx {
                         g.window.request_redraw();

@@ -24,6 +24,8 @@ pub struct Timeline {
 /// A recording being played.
 pub struct Playback {
     rec: Recorded,
+    /// The recording's first and last times.
+    span: (f64, f64),
     /// Playing since this instant from this recorded time, or paused at the time.
     clock: Mutex<Clock>,
     /// The last frame built, by index.
@@ -39,9 +41,17 @@ struct Clock {
 impl Playback {
     /// Playback of `rec`, paused at its start.
     pub fn new(rec: Recorded) -> Playback {
-        let start = rec.states.first().map_or(0.0, |s| s.time);
+        let times = rec.states.iter().map(|s| s.time);
+        let start = times.clone().fold(f64::INFINITY, f64::min);
+        let end = times.fold(f64::NEG_INFINITY, f64::max);
+        let (start, end) = if start <= end {
+            (start, end)
+        } else {
+            (0.0, 0.0)
+        };
         Playback {
             rec,
+            span: (start, end),
             clock: Mutex::new(Clock {
                 time: start,
                 playing_since: None,
@@ -56,10 +66,7 @@ impl Playback {
     }
 
     fn span(&self) -> (f64, f64) {
-        let t = self.rec.states.iter().map(|s| s.time);
-        let start = t.clone().fold(f64::INFINITY, f64::min);
-        let end = t.fold(f64::NEG_INFINITY, f64::max);
-        (start, end)
+        self.span
     }
 
     fn now(&self) -> (f64, bool) {

@@ -148,14 +148,10 @@ impl Session {
         let d = match d {
             Some(d) => d,
             None => {
+                // One step of dt: what `settle` with `steps` takes per step.
+                let d = self.sim.step(self.script.solver.dt)?;
                 self.free_steps += 1;
-                match StepRun::steps(self.script.solver.dt, 1).advance(&mut self.sim) {
-                    Ok(d) => d.expect("one step to take"),
-                    Err(e) => {
-                        self.free_steps -= 1;
-                        return Err(e);
-                    }
-                }
+                d
             }
         };
         self.time += d.dt;

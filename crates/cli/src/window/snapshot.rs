@@ -61,9 +61,7 @@ impl Snapshot {
             topology: sim.topology_version(),
         }
     }
-}
 
-impl Snapshot {
     /// Where the flat sheet's point `uv` is now: interpolated in the face that holds it.
     pub fn point_at_uv(&self, uv: [f64; 2]) -> Option<[f64; 3]> {
         let p = self.frame.positions();

@@ -43,19 +43,7 @@ impl Trackball {
     /// the sphere around `positions` (the bounding box's centre, the farthest point) with
     /// [`WINDOW_MARGIN`], at `size` pixels.
     pub fn around(camera: Camera, positions: &[[f64; 3]], size: [u32; 2]) -> Trackball {
-        let mut lo = [f64::INFINITY; 3];
-        let mut hi = [f64::NEG_INFINITY; 3];
-        for q in positions {
-            for k in 0..3 {
-                lo[k] = lo[k].min(q[k]);
-                hi[k] = hi[k].max(q[k]);
-            }
-        }
-        let c = [0, 1, 2].map(|k| 0.5 * (lo[k] + hi[k]));
-        let r = positions
-            .iter()
-            .map(|q| ((q[0] - c[0]).powi(2) + (q[1] - c[1]).powi(2) + (q[2] - c[2]).powi(2)).sqrt())
-            .fold(0.0, f64::max);
+        let (c, r) = crate::render::bounds(positions.iter().copied());
         let c = if c.iter().all(|v| v.is_finite()) {
             c
         } else {
