@@ -152,7 +152,7 @@ fn main() {
                         xs,
                         &mut g,
                         hess.then_some(&mut h),
-                        false,
+                        Hessian::Exact,
                     );
                     acc += e + g[0] + h[(2, 5)];
                 }

@@ -51,8 +51,8 @@ pub use sink::{DenseSink, ElementSink, GradientSink, NullSink, TripletSink};
 pub use constraints::Pins;
 pub use diagnostics::StepDiagnostics;
 pub use integrate::{
-    settle, step, Damping, HessianChoice, Integrator, NewtonFailure, SettleReport, SolverParams,
-    StepError, SubstepFailure, Workspace,
+    settle, step, Convergence, Damping, HessianChoice, Integrator, NewtonFailure, SettleReport,
+    SolverParams, StepError, SubstepFailure, Workspace,
 };
 pub use schedule::{AngleRamp, Ramp, Schedule};
 pub use simulation::{CreaseAngles, CreaseLine, SimError, Simulation, SurgeryError};

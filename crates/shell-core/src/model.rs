@@ -28,6 +28,11 @@ pub enum Hessian {
     /// the Gauss–Newton part of each hinge. Energy and gradient stay exact; Newton with it is
     /// "projected Newton", robust far from equilibrium.
     Projected,
+    /// The exact Hessian less the membrane's stress (geometric) term `σ ⊗ I`: Gauss–Newton
+    /// on the stretch, exact on bending and creases. For a state whose membrane stress is
+    /// an artefact of how it was reached (Newton's first iteration from an inertial
+    /// prediction).
+    NoMembraneStress,
 }
 
 /// What [`ShellModel::eval`] computes per element.
@@ -42,11 +47,11 @@ pub enum Eval {
 }
 
 impl Eval {
-    /// Whether a Hessian is wanted, and whether it is the projected one.
-    fn hessian(self) -> (bool, bool) {
+    /// Whether a Hessian is wanted, and which.
+    fn hessian(self) -> (bool, Hessian) {
         match self {
-            Eval::Energy | Eval::Gradient => (false, false),
-            Eval::Hessian(h) => (true, h == Hessian::Projected),
+            Eval::Energy | Eval::Gradient => (false, Hessian::Exact),
+            Eval::Hessian(h) => (true, h),
         }
     }
 }
@@ -453,7 +458,7 @@ impl ShellModel {
         out: &mut EnergyBreakdown,
         sink: &mut impl ElementSink,
     ) -> Result<(), CoreError> {
-        let (hessian, project) = eval.hessian();
+        let (hessian, kind) = eval.hessian();
         let nh = self.membrane_model == MembraneModel::NeoHookean;
         let mut g9 = Vec9::zeros();
         let mut h9 = Mat9::zeros();
@@ -462,16 +467,12 @@ impl ShellModel {
             let p = &self.membrane_params;
             let e = match (eval, self.membrane_model) {
                 (Eval::Energy, MembraneModel::StVenantKirchhoff) => stvk_energy(rest, p, &xs),
-                (Eval::Energy, m) => membrane_kernel(m, rest, p, &xs, &mut g9, None, false),
-                (_, m) => membrane_kernel(
-                    m,
-                    rest,
-                    p,
-                    &xs,
-                    &mut g9,
-                    hessian.then_some(&mut h9),
-                    project,
-                ),
+                (Eval::Energy, m) => {
+                    membrane_kernel(m, rest, p, &xs, &mut g9, None, Hessian::Exact)
+                }
+                (_, m) => {
+                    membrane_kernel(m, rest, p, &xs, &mut g9, hessian.then_some(&mut h9), kind)
+                }
             };
             let element = || Element::Face {
                 index: i,
@@ -495,7 +496,8 @@ impl ShellModel {
         out: &mut EnergyBreakdown,
         sink: &mut impl ElementSink,
     ) -> Result<(), CoreError> {
-        let (hessian, project) = eval.hessian();
+        let (hessian, kind) = eval.hessian();
+        let project = kind == Hessian::Projected;
         let mut g12 = Vec12::zeros();
         let mut h12 = Mat12::zeros();
         for (i, (v, p)) in self.hinge_verts.iter().zip(&self.hinge_params).enumerate() {
@@ -541,7 +543,8 @@ impl ShellModel {
         out: &mut EnergyBreakdown,
         sink: &mut impl ElementSink,
     ) -> Result<(), CoreError> {
-        let (hessian, project) = eval.hessian();
+        let (hessian, kind) = eval.hessian();
+        let project = kind == Hessian::Projected;
         let mut verts = Vec::with_capacity(6);
         let mut grad = Vec::with_capacity(18);
         let mut hess = Vec::with_capacity(18 * 18);

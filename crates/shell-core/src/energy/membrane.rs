@@ -20,7 +20,7 @@
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
-use crate::{Material, Vec3};
+use crate::{Hessian, Material, Vec3};
 
 /// Gradient of one face's energy: `[∂x0, ∂x1, ∂x2]`, 3 entries per vertex.
 pub type Vec9 = SVector<f64, 9>;
@@ -162,7 +162,7 @@ fn assemble(
     d: &Density,
     grad: &mut Vec9,
     hess: Option<&mut Mat9>,
-    project: bool,
+    kind: Hessian,
 ) {
     // ∂W/∂f0 = 2 W0 f0 + W2 f1, ∂W/∂f1 = 2 W1 f1 + W2 f0.
     let gf = [
@@ -184,12 +184,17 @@ fn assemble(
     // The stress (geometric) term s ⊗ I with s = 2 ∂W/∂C, and the material term through the
     // density's Hessian in c. Projected: both replaced by their positive-semidefinite parts
     // (compressive stress clamped to zero, the tension-field Hessian), which makes the
-    // element Hessian PSD for projected Newton; energy and gradient stay exact.
+    // element Hessian PSD for projected Newton; without stress: the stress term dropped.
+    // Energy and gradient stay exact.
     let mut st = [[2.0 * d.dw[0], d.dw[2]], [d.dw[2], 2.0 * d.dw[1]]];
     let mut w = d.d2w;
-    if project {
-        st = clamp_sym2(st);
-        w = clamp_sym3(w);
+    match kind {
+        Hessian::Exact => {}
+        Hessian::Projected => {
+            st = clamp_sym2(st);
+            w = clamp_sym3(w);
+        }
+        Hessian::NoMembraneStress => st = [[0.0; 2]; 2],
     }
     let (w00, w11, w22, w01, w02, w12) = (w[0][0], w[1][1], w[2][2], w[0][1], w[0][2], w[1][2]);
     let (f0, f1) = (&f[0], &f[1]);
@@ -284,7 +289,7 @@ pub fn stvk(
     grad: &mut Vec9,
     hess: Option<&mut Mat9>,
 ) -> f64 {
-    stvk_mode(rest, p, x, grad, hess, false)
+    stvk_mode(rest, p, x, grad, hess, Hessian::Exact)
 }
 
 #[inline(always)]
@@ -294,11 +299,11 @@ fn stvk_mode(
     x: &[Vec3; 3],
     grad: &mut Vec9,
     hess: Option<&mut Mat9>,
-    project: bool,
+    kind: Hessian,
 ) -> f64 {
     let f = deformation_columns(rest, x);
     let d = stvk_density(cauchy_green(&f), p, rest.area);
-    assemble(rest, &f, &d, grad, hess, project);
+    assemble(rest, &f, &d, grad, hess, kind);
     d.w
 }
 
@@ -319,7 +324,7 @@ pub fn neo_hookean(
     grad: &mut Vec9,
     hess: Option<&mut Mat9>,
 ) -> f64 {
-    neo_hookean_mode(rest, p, x, grad, hess, false)
+    neo_hookean_mode(rest, p, x, grad, hess, Hessian::Exact)
 }
 
 #[inline(always)]
@@ -329,12 +334,12 @@ fn neo_hookean_mode(
     x: &[Vec3; 3],
     grad: &mut Vec9,
     hess: Option<&mut Mat9>,
-    project: bool,
+    kind: Hessian,
 ) -> f64 {
     let f = deformation_columns(rest, x);
     match neo_hookean_density(cauchy_green(&f), p, rest.area) {
         Some(d) => {
-            assemble(rest, &f, &d, grad, hess, project);
+            assemble(rest, &f, &d, grad, hess, kind);
             d.w
         }
         None => {
@@ -353,9 +358,9 @@ pub fn green_strain(rest: &FaceRest, x: &[Vec3; 3]) -> [f64; 3] {
     [0.5 * (c[0] - 1.0), 0.5 * (c[1] - 1.0), 0.5 * c[2]]
 }
 
-/// Dispatches on the membrane model. With `project`, the Hessian is replaced by its
-/// positive-semidefinite part in stress and density (see `assemble`), for projected Newton;
-/// energy and gradient are exact either way.
+/// Dispatches on the membrane model. The Hessian is of kind `kind`: exact, its
+/// positive-semidefinite part in stress and density for projected Newton, or without the
+/// stress term (see `assemble`); energy and gradient are exact either way.
 #[inline]
 pub fn membrane_kernel(
     model: MembraneModel,
@@ -364,10 +369,10 @@ pub fn membrane_kernel(
     x: &[Vec3; 3],
     grad: &mut Vec9,
     hess: Option<&mut Mat9>,
-    project: bool,
+    kind: Hessian,
 ) -> f64 {
     match model {
-        MembraneModel::StVenantKirchhoff => stvk_mode(rest, p, x, grad, hess, project),
-        MembraneModel::NeoHookean => neo_hookean_mode(rest, p, x, grad, hess, project),
+        MembraneModel::StVenantKirchhoff => stvk_mode(rest, p, x, grad, hess, kind),
+        MembraneModel::NeoHookean => neo_hookean_mode(rest, p, x, grad, hess, kind),
     }
 }

@@ -8,7 +8,7 @@ mod params;
 mod step;
 
 pub use newton::{NewtonFailure, NewtonReport, NoLimit, Objective, StepLimiter};
-pub use params::{Damping, HessianChoice, Integrator, SolverParams};
+pub use params::{Convergence, Damping, HessianChoice, Integrator, SolverParams};
 pub use step::{
     is_settled, settle, step, step_with, SettleReport, StepError, SubstepFailure, Workspace,
     SETTLE_RESIDUAL, SETTLE_SPEED,

@@ -6,7 +6,7 @@
 //! anchor, K₀ the Hessian at the step's start), by Newton steps with Armijo backtracking. A
 //! [`StepLimiter`] can cap each step (continuous collision detection plugs in there).
 
-use super::params::HessianChoice;
+use super::params::{Convergence, HessianChoice};
 use crate::assembly::{sym_matvec, Assembler, Pattern};
 use crate::contact::{ContactEval, ContactSet};
 use crate::linsolve::{LinearOptions, LinearSolver, SolveError};
@@ -72,6 +72,8 @@ pub struct NewtonReport {
     pub contact_caps: usize,
     /// Contact Hessian entries the sparsity pattern had no room for (dropped).
     pub contact_dropped: usize,
+    /// Iterations that took projected Hessians.
+    pub projected_iterations: usize,
 }
 
 /// Buffers of the Newton loop, sized for one pattern.
@@ -260,9 +262,19 @@ pub(crate) struct Problem<'a> {
 pub(crate) struct NewtonSettings {
     pub linear: LinearOptions,
     pub max_iterations: usize,
-    /// Convergence: no free vertex moves by more than this in a full step (m).
+    /// Newton's tolerance (m), as [`Convergence`] judges it.
     pub tolerance: f64,
+    /// The mean rest edge length (m), the length scale of the step-size rules.
+    pub length: f64,
+    /// When Newton stops.
+    pub convergence: Convergence,
     pub hessian: HessianChoice,
+    /// The start is an inertial prediction `x + h v (+ …)`: a straight-line extrapolation
+    /// that stretches every rotating flap at second order. That stretch is gone after the
+    /// first iteration, but its tension's geometric stiffness would make the first step
+    /// resist the very rotation it has to make, so the first iteration drops the membrane's
+    /// stress term ([`Hessian::NoMembraneStress`]).
+    pub predicted_start: bool,
     /// Stop with [`NewtonFailure::ContactRoom`] when a contact Hessian does not fit the
     /// pattern (else its entries without room are dropped and counted).
     pub contact_room: bool,
@@ -285,7 +297,6 @@ pub(crate) fn minimize(
 ) -> Result<NewtonReport, NewtonFailure> {
     let mut guards = Guards { limiter, contact };
     let mut rep = NewtonReport::default();
-    let mut projected = set.hessian == HessianChoice::Fixed(Hessian::Projected);
     let damping_rows = if p.objective.stiffness_damping > 0.0 {
         p.pattern.n
     } else {
@@ -293,35 +304,36 @@ pub(crate) fn minimize(
     };
     let mut tmp2 = vec![0.0; damping_rows];
     let tol = set.tolerance;
+    let mut kinds = HessianKinds::new(set);
+    // The largest vertex move of the last iteration's full step, when it was taken whole.
+    let mut last_full_step = None;
     for it in 0..set.max_iterations {
         rep.iterations = it + 1;
-        let hessian = if projected {
-            Hessian::Projected
-        } else {
-            Hessian::Exact
+        let mut eval = IterationEval {
+            p,
+            set,
+            x: &*x,
+            iteration: it + 1,
+            tmp2: &mut tmp2,
         };
-        let mut phi = assemble(p, x, hessian, sys.buffers, &mut tmp2, &mut rep)?;
-        if let Some(c) = guards.contact.as_deref_mut() {
-            let before = rep.contact_dropped;
-            phi += assemble_contact(p.pattern, c, x, hessian, sys.buffers, &mut rep);
-            if set.contact_room && rep.contact_dropped > before {
-                return Err(NewtonFailure::ContactRoom {
-                    iteration: it + 1,
-                    dropped: rep.contact_dropped - before,
-                });
+        let mut phi = eval.assemble(kinds.kind(it), sys.buffers, &mut guards, &mut rep)?;
+        let direction = match newton_direction(p, &set.linear, sys) {
+            // Not even a shifted factorisation: the projected Hessian is positive
+            // semidefinite by construction.
+            Err(NewtonFailure::Linear {
+                source: SolveError::NotPositiveDefinite { .. },
+                ..
+            }) if kinds.can_project() => {
+                kinds.projecting = true;
+                phi = eval.assemble(Hessian::Projected, sys.buffers, &mut guards, &mut rep)?;
+                newton_direction(p, &set.linear, sys)?
             }
+            other => other?,
+        };
+        if kinds.projecting {
+            rep.projected_iterations += 1;
         }
-        if !phi.is_finite() {
-            return Err(NewtonFailure::NonFinitePotential {
-                iteration: it + 1,
-                value: phi,
-            });
-        }
-        rep.residual = residual(p.pattern, p.masses, &sys.buffers.grad);
-        let direction = newton_direction(p, &set.linear, sys)?;
-        if set.hessian == HessianChoice::Adaptive && direction.shifted {
-            projected = true;
-        }
+        kinds.solved(direction.shifted);
         let buf = &mut *sys.buffers;
         let step_max = max_abs(&buf.dx);
         // Converged: the last, tiny step is taken whole unless it would close a contact gap
@@ -351,16 +363,131 @@ pub(crate) fn minimize(
         if step_max <= tol {
             return Ok(rep);
         }
-        // Only a small full Newton step means convergence; a short step after backtracking
-        // only means the model is strongly nonlinear here.
-        if alpha == 1.0 && step_max <= 10.0 * tol {
+        // Only a full Newton step tells how far the minimum is; a short step after
+        // backtracking only means the model is strongly nonlinear here.
+        if alpha == 1.0 && converged(set.convergence, step_max, last_full_step, tol) {
             return Ok(rep);
         }
+        last_full_step = (alpha == 1.0).then_some(step_max);
+        kinds.stepped(alpha == 1.0 && step_max <= EXACT_AGAIN * set.length);
     }
     Err(NewtonFailure::NoConvergence {
         iterations: set.max_iterations,
         last_step: max_abs(&sys.buffers.dx),
     })
+}
+
+/// [`HessianChoice::Adaptive`] goes back from projected to exact Hessians once a full step
+/// moves no vertex by more than this fraction of the mean rest edge length.
+const EXACT_AGAIN: f64 = 1e-3;
+
+/// Which element Hessians each iteration takes ([`HessianChoice`]).
+struct HessianKinds {
+    adaptive: bool,
+    /// The start is an inertial prediction ([`NewtonSettings::predicted_start`]).
+    predicted_start: bool,
+    /// Projected Hessians now.
+    projecting: bool,
+}
+
+impl HessianKinds {
+    fn new(set: &NewtonSettings) -> HessianKinds {
+        HessianKinds {
+            adaptive: set.hessian == HessianChoice::Adaptive,
+            predicted_start: set.predicted_start,
+            projecting: set.hessian == HessianChoice::Fixed(Hessian::Projected),
+        }
+    }
+
+    /// The kind iteration `it` (0-based) assembles.
+    fn kind(&self, it: usize) -> Hessian {
+        if self.projecting {
+            Hessian::Projected
+        } else if it == 0 && self.predicted_start && self.adaptive {
+            // The membrane's stress at an inertial prediction comes from the straight-line
+            // extrapolation, not from the physics.
+            Hessian::NoMembraneStress
+        } else {
+            Hessian::Exact
+        }
+    }
+
+    /// Whether an iteration whose matrix cannot be factored may take projected Hessians.
+    fn can_project(&self) -> bool {
+        self.adaptive && !self.projecting
+    }
+
+    /// After the solve: an indefinite exact Hessian (the factorisation needed a `shifted`
+    /// diagonal) means projected ones until the steps are short again.
+    fn solved(&mut self, shifted: bool) {
+        if self.adaptive && shifted {
+            self.projecting = true;
+        }
+    }
+
+    /// After the step: close to a stable minimum (a `short` full step) the exact Hessian is
+    /// positive definite again, and converges quadratically where the projected one
+    /// converges linearly.
+    fn stepped(&mut self, short: bool) {
+        if self.adaptive && short {
+            self.projecting = false;
+        }
+    }
+}
+
+/// Whether Newton may stop after taking a full step of largest vertex move `step`, the full
+/// step before it having been `last` ([`Convergence`] says how each rule judges).
+fn converged(rule: Convergence, step: f64, last: Option<f64>, tol: f64) -> bool {
+    match rule {
+        Convergence::StepSize => step <= 10.0 * tol,
+        Convergence::Contraction => last.is_some_and(|last| {
+            let theta = step / last;
+            theta < 1.0 && step * theta / (1.0 - theta) <= tol
+        }),
+    }
+}
+
+/// What one Newton iteration assembles: the model's and the integrator's terms, and the
+/// contact's when it is on.
+struct IterationEval<'a, 'p> {
+    p: &'a Problem<'p>,
+    set: &'a NewtonSettings,
+    x: &'a [Vec3],
+    /// 1-based, for the errors.
+    iteration: usize,
+    tmp2: &'a mut [f64],
+}
+
+impl IterationEval<'_, '_> {
+    /// Assembles Φ, its gradient and its Hessian of kind `hessian` at `x` into `buf`,
+    /// and records the residual; returns Φ.
+    fn assemble(
+        &mut self,
+        hessian: Hessian,
+        buf: &mut Buffers,
+        guards: &mut Guards,
+        rep: &mut NewtonReport,
+    ) -> Result<f64, NewtonFailure> {
+        let mut phi = assemble(self.p, self.x, hessian, buf, self.tmp2, rep)?;
+        if let Some(c) = guards.contact.as_deref_mut() {
+            let before = rep.contact_dropped;
+            phi += assemble_contact(self.p.pattern, c, self.x, hessian, buf, rep);
+            if self.set.contact_room && rep.contact_dropped > before {
+                return Err(NewtonFailure::ContactRoom {
+                    iteration: self.iteration,
+                    dropped: rep.contact_dropped - before,
+                });
+            }
+        }
+        if !phi.is_finite() {
+            return Err(NewtonFailure::NonFinitePotential {
+                iteration: self.iteration,
+                value: phi,
+            });
+        }
+        rep.residual = residual(self.p.pattern, self.p.masses, &buf.grad);
+        Ok(phi)
+    }
 }
 
 /// Assembles Φ's gradient and Hessian at `x` into the buffers; returns Φ.

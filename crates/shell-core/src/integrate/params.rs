@@ -100,9 +100,11 @@ pub struct SolverParams {
     pub damping: Damping,
     /// Newton iterations allowed per sub-step before it is rejected.
     pub max_newton_iterations: usize,
-    /// Newton converges when no free vertex moves by more than this fraction of the mean
-    /// rest edge length in an iteration.
+    /// Newton's tolerance, as a fraction of the mean rest edge length: how far from the
+    /// minimum a free vertex may be left, as [`SolverParams::convergence`] judges it.
     pub step_tolerance: f64,
+    /// How Newton decides it has converged.
+    pub convergence: Convergence,
     /// Halve the sub-step on failure and grow it back after easy steps. Default on for the
     /// implicit integrators; the explicit baselines run at the given dt and report divergence.
     pub adaptive: bool,
@@ -114,7 +116,9 @@ pub struct SolverParams {
     /// folding branch. `None`: no limit.
     pub max_angle_step: Option<f64>,
     /// A sub-step whose elastic + kinetic energy grows by more than this factor (beyond the
-    /// work of loads and rest-angle changes) is a blow-up.
+    /// work of loads and rest-angle changes) is a blow-up; so is one whose energy exceeds
+    /// this factor times all the energy supplied to the sheet since the workspace's first
+    /// sub-step (a slow blow-up that gains a little in every sub-step).
     pub blowup_factor: f64,
     /// Which element Hessians Newton uses: [`HessianChoice::Adaptive`] (the default) takes
     /// the exact Hessian and switches to the projected (positive-semidefinite) one for the
@@ -127,6 +131,23 @@ pub struct SolverParams {
     pub contact: Option<ContactParams>,
 }
 
+/// When Newton stops.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Default)]
+pub enum Convergence {
+    /// When a full step moves no free vertex by more than the tolerance, or by more than ten
+    /// times it after a step the line search did not shorten. Under linear convergence
+    /// (rate θ) this leaves an error of about θ/(1 − θ) times the last step, up to tens of
+    /// tolerances; in the quadratic phase it asks for one iteration more than needed.
+    StepSize,
+    /// When the error left after a full step, estimated from the contraction of the last
+    /// two full steps, is below the tolerance: with θ = |Δxₖ| / |Δxₖ₋₁| < 1 the iterates
+    /// that follow move at most |Δxₖ| θ / (1 − θ) more if the contraction holds (its rate
+    /// only falls once Newton converges quadratically). The tolerance then bounds the error
+    /// itself, in the linear phase as in the quadratic one.
+    #[default]
+    Contraction,
+}
+
 /// How Newton picks the element Hessians ([`crate::Hessian`]) of a sub-step.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Default)]
 pub enum HessianChoice {
@@ -134,11 +155,14 @@ pub enum HessianChoice {
     /// need regularisation; [`Hessian::Projected`] is robust far from equilibrium and
     /// converges linearly where hinges stay far from their rest angle.
     Fixed(Hessian),
-    /// Exact until an iteration needs a diagonal shift (the matrix was indefinite), then
-    /// projected for the rest of the sub-step. A backtrack alone keeps the exact Hessian: it
-    /// means the step went past the quadratic model's range, which the projected Hessian
-    /// does not widen, and projecting turns Newton's convergence linear where hinges are
-    /// far from their rest angles (measured in docs/solver.md).
+    /// Exact (the first iteration from an inertial prediction without the membrane's stress
+    /// term, [`Hessian::NoMembraneStress`]) until an iteration needs a diagonal shift (the
+    /// matrix was indefinite), then projected until a full step moves no vertex by more
+    /// than 10⁻³ mean edge lengths, then exact again: projected Hessians converge linearly
+    /// where hinges are far from their rest angles, and near a stable minimum the exact one
+    /// is positive definite. A backtrack alone keeps the exact Hessian: it means the step
+    /// went past the quadratic model's range, which the projected Hessian does not widen
+    /// (measured in docs/solver.md).
     #[default]
     Adaptive,
 }
@@ -158,6 +182,7 @@ impl SolverParams {
                 100
             },
             step_tolerance: 1e-6,
+            convergence: Convergence::default(),
             adaptive: !integrator.is_explicit(),
             min_substep_fraction: 1.0 / 1024.0,
             max_angle_step: None,

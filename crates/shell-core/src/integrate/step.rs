@@ -80,6 +80,18 @@ pub enum SubstepFailure {
         /// After it (J).
         after: f64,
     },
+    /// Elastic + kinetic energy exceeds the blow-up factor times all the energy the run has
+    /// supplied to the sheet.
+    #[error(
+        "energy {after:.3e} J exceeds the blow-up factor times the {supplied:.3e} J supplied \
+         to the sheet since the run began (the integration gains energy)"
+    )]
+    EnergyRunaway {
+        /// Energy supplied since the first sub-step (J).
+        supplied: f64,
+        /// After the sub-step (J).
+        after: f64,
+    },
 }
 
 /// Everything the driver keeps between steps: the sparsity pattern and symbolic
@@ -96,6 +108,8 @@ pub struct Workspace {
     contact: Option<ContactSet>,
     /// Vertex pairs the pattern has room for beyond the model's elements (contact).
     couplings: Vec<(usize, usize)>,
+    /// Energy supplied to the sheet since the first sub-step.
+    budget: Option<EnergyBudget>,
     /// Patterns built so far (each new topology or pin set builds one).
     pub patterns_built: usize,
 }
@@ -191,6 +205,31 @@ impl Workspace {
             self.patterns_built += 1;
         }
         Ok(())
+    }
+}
+
+/// The energy supplied to the sheet over the whole run, the bound a slow blow-up crosses:
+/// a run that gains a little energy in every sub-step passes the per-sub-step test
+/// ([`SolverParams::blowup_factor`]) while its energy grows without limit (an unstable
+/// integrator, Newmark without damping, can do that).
+#[derive(Copy, Clone, Debug)]
+struct EnergyBudget {
+    /// Elastic + kinetic energy the sheet started with, plus all that rest-angle changes,
+    /// pin moves, surgery, states set from outside (each an increase of the energy between
+    /// the end of one sub-step and the start of the next) and loads have supplied since (J).
+    supplied: f64,
+    /// Elastic + kinetic energy at the end of the last accepted sub-step (J).
+    last: f64,
+}
+
+impl EnergyBudget {
+    /// The budget with what a sub-step starting at energy `start` (after its rest angles and
+    /// pins) was given, its loads releasing `released`.
+    fn supply(budget: Option<EnergyBudget>, start: f64, released: f64) -> f64 {
+        match budget {
+            Some(b) => b.supplied + (start - b.last).max(0.0) + released,
+            None => start + released,
+        }
     }
 }
 
@@ -443,14 +482,23 @@ fn substep(
     if !e1.is_finite() {
         return Err(SubstepFailure::EnergyNotFinite { energy: e1 });
     }
-    // Loads can release energy (falling under gravity); allow that plus the blow-up factor.
+    // Loads can release energy (falling under gravity); allow that plus the blow-up factor,
+    // within the sub-step and over the run.
     let released = (v0 - v1).max(0.0);
+    let supplied = EnergyBudget::supply(ws.budget, e0, released);
     if e1 > params.blowup_factor * (e0 + released) + floor {
         return Err(SubstepFailure::BlowUp {
             before: e0,
             after: e1,
         });
     }
+    if e1 > params.blowup_factor * supplied + floor {
+        return Err(SubstepFailure::EnergyRunaway {
+            supplied,
+            after: e1,
+        });
+    }
+    ws.budget = Some(EnergyBudget { supplied, last: e1 });
     Ok(out)
 }
 
@@ -533,7 +581,8 @@ fn implicit_substep(
     if ws.contact.is_some() {
         x = contact_start(ws, model, pins, &x_old, x, h)?;
     }
-    let tolerance = params.step_tolerance * mean_rest_edge(model);
+    let length = mean_rest_edge(model);
+    let tolerance = params.step_tolerance * length;
     let mut rep = NewtonReport::default();
     // Contact pairs that appear far from where the sub-step started may need room the
     // pattern lacks: grow it (a few times per sub-step) and go on from the last accepted
@@ -555,7 +604,10 @@ fn implicit_substep(
                 .saturating_sub(rep.iterations)
                 .max(1),
             tolerance,
+            length,
+            convergence: params.convergence,
             hessian: params.hessian,
+            predicted_start: params.integrator != Integrator::QuasiStatic,
             contact_room: growths < MAX_PATTERN_GROWTHS,
         };
         let mut system = LinearSystem {
@@ -639,6 +691,7 @@ fn merge(a: NewtonReport, b: NewtonReport) -> NewtonReport {
         line_search_seconds: a.line_search_seconds + b.line_search_seconds,
         contact_caps: a.contact_caps + b.contact_caps,
         contact_dropped: a.contact_dropped + b.contact_dropped,
+        projected_iterations: a.projected_iterations + b.projected_iterations,
         ..b
     }
 }

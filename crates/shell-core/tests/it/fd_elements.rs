@@ -57,7 +57,7 @@ fn check_membrane(model: MembraneModel, seed: u64) -> (f64, f64) {
                 &[xs[0], xs[1], xs[2]],
                 &mut g,
                 None,
-                false,
+                Hessian::Exact,
             )
         };
         let grad = |v: &[f64]| {
@@ -70,13 +70,13 @@ fn check_membrane(model: MembraneModel, seed: u64) -> (f64, f64) {
                 &[xs[0], xs[1], xs[2]],
                 &mut g,
                 None,
-                false,
+                Hessian::Exact,
             );
             g.as_slice().to_vec()
         };
         let mut g = Vec9::zeros();
         let mut h = Mat9::zeros();
-        let e = membrane_kernel(model, &rest, &p, &x, &mut g, Some(&mut h), false);
+        let e = membrane_kernel(model, &rest, &p, &x, &mut g, Some(&mut h), Hessian::Exact);
         assert!(e.is_finite());
         let xf = flatten(&x);
         let step = 1e-5 * scale;

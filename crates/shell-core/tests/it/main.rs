@@ -14,6 +14,7 @@ mod known_values;
 mod material;
 mod midedge;
 mod model_api;
+mod newton;
 mod projected;
 mod reference;
 mod robustness;

@@ -8,7 +8,7 @@ use shell_core::energy::{
     dihedral_angle, hinge_energy_mode, membrane_kernel, unwrap_angle, AngleParam, FaceRest,
     HingeParams, MembraneModel, MembraneParams,
 };
-use shell_core::{Material, Vec3};
+use shell_core::{Hessian, Material, Vec3};
 
 fn min_eig<const N: usize>(h: &SMatrix<f64, N, N>) -> (f64, f64) {
     let d = nalgebra::DMatrix::from_column_slice(N, N, h.as_slice());
@@ -36,8 +36,16 @@ fn projected_membrane_hessians_are_psd_and_exact_in_tension() {
             });
             let (mut g1, mut g2) = (SVector::<f64, 9>::zeros(), SVector::<f64, 9>::zeros());
             let (mut h1, mut h2) = (SMatrix::<f64, 9, 9>::zeros(), SMatrix::<f64, 9, 9>::zeros());
-            let e1 = membrane_kernel(model, &rest, &p, &x, &mut g1, Some(&mut h1), false);
-            let e2 = membrane_kernel(model, &rest, &p, &x, &mut g2, Some(&mut h2), true);
+            let e1 = membrane_kernel(model, &rest, &p, &x, &mut g1, Some(&mut h1), Hessian::Exact);
+            let e2 = membrane_kernel(
+                model,
+                &rest,
+                &p,
+                &x,
+                &mut g2,
+                Some(&mut h2),
+                Hessian::Projected,
+            );
             if !e1.is_finite() {
                 continue;
             }
@@ -73,7 +81,7 @@ fn projected_membrane_hessians_are_psd_and_exact_in_tension() {
         &x,
         &mut g,
         Some(&mut h1),
-        false,
+        Hessian::Exact,
     );
     membrane_kernel(
         MembraneModel::StVenantKirchhoff,
@@ -82,9 +90,79 @@ fn projected_membrane_hessians_are_psd_and_exact_in_tension() {
         &x,
         &mut g,
         Some(&mut h2),
-        true,
+        Hessian::Projected,
     );
     assert_eq!(h1, h2);
+}
+
+/// Without its stress term the membrane Hessian keeps the energy, the gradient and the
+/// in-plane (material) stiffness, and loses exactly the stretched membrane's out-of-plane
+/// stiffness, which is measured here from energies alone.
+#[test]
+fn the_membrane_hessian_without_stress_drops_exactly_the_geometric_stiffness() {
+    let mat = Material::preset("kami").unwrap();
+    let p = MembraneParams::from_material(&mat);
+    let rest = FaceRest::new([[0.0, 0.0], [0.01, 0.0], [0.004, 0.009]]).unwrap();
+    let flat = |sx: f64, sy: f64| {
+        [[0.0, 0.0], [0.01, 0.0], [0.004, 0.009]].map(|q| Vec3::new(sx * q[0], sy * q[1], 0.0))
+    };
+    let hessians = |model, x: &[Vec3; 3]| {
+        let mut out = Vec::new();
+        for kind in [Hessian::Exact, Hessian::NoMembraneStress] {
+            let (mut g, mut h) = (SVector::<f64, 9>::zeros(), SMatrix::<f64, 9, 9>::zeros());
+            let e = membrane_kernel(model, &rest, &p, x, &mut g, Some(&mut h), kind);
+            out.push((e, g, h));
+        }
+        out
+    };
+    for model in [MembraneModel::StVenantKirchhoff, MembraneModel::NeoHookean] {
+        // At rest there is no stress: both kinds agree.
+        let at_rest = hessians(model, &flat(1.0, 1.0));
+        assert_eq!(at_rest[0].2, at_rest[1].2, "{model:?} at rest");
+        let x = flat(1.02, 1.01);
+        let h = hessians(model, &x);
+        assert_eq!(h[0].0, h[1].0, "{model:?}: the energy");
+        assert_eq!(h[0].1, h[1].1, "{model:?}: the gradient");
+        let scale = h[0].2.abs().max();
+        for a in 0..3 {
+            for c in 0..3 {
+                // The stress term of block (a, c) is m I: out of plane it is all there is.
+                let m = h[0].2[(3 * a + 2, 3 * c + 2)];
+                for i in 0..3 {
+                    for j in 0..3 {
+                        let (r, k) = (3 * a + i, 3 * c + j);
+                        let without = h[1].2[(r, k)];
+                        if i == 2 || j == 2 {
+                            assert_eq!(without, 0.0, "{model:?} ({r}, {k})");
+                        }
+                        let expected = if i == j { m } else { 0.0 };
+                        assert!(
+                            (h[0].2[(r, k)] - without - expected).abs() <= 1e-12 * scale,
+                            "{model:?} ({r}, {k}): the difference must be the stress term m I"
+                        );
+                    }
+                }
+            }
+        }
+        // The out-of-plane stiffness of vertex a from energies (second difference along z)
+        // is what the exact Hessian has there and the one without stress lacks.
+        for a in 0..3 {
+            let eps = 1e-6;
+            let energy = |dz: f64| {
+                let mut y = x;
+                y[a].z += dz;
+                let (mut g, mut hh) = (SVector::<f64, 9>::zeros(), SMatrix::<f64, 9, 9>::zeros());
+                membrane_kernel(model, &rest, &p, &y, &mut g, Some(&mut hh), Hessian::Exact)
+            };
+            let fd = (energy(eps) - 2.0 * energy(0.0) + energy(-eps)) / (eps * eps);
+            let exact = h[0].2[(3 * a + 2, 3 * a + 2)];
+            assert!(exact > 0.0, "{model:?}: tension stiffens out of plane");
+            assert!(
+                (fd - exact).abs() <= 1e-4 * exact,
+                "{model:?} vertex {a}: second difference {fd:e}, exact Hessian {exact:e}"
+            );
+        }
+    }
 }
 
 fn hinge_at(theta: f64) -> [Vec3; 4] {
