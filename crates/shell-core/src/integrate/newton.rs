@@ -269,11 +269,12 @@ pub(crate) struct NewtonSettings {
     /// When Newton stops.
     pub convergence: Convergence,
     pub hessian: HessianChoice,
-    /// The start is an inertial prediction `x + h v (+ …)`: a straight-line extrapolation
-    /// that stretches every rotating flap at second order. That stretch is gone after the
-    /// first iteration, but its tension's geometric stiffness would make the first step
-    /// resist the very rotation it has to make, so the first iteration drops the membrane's
-    /// stress term ([`Hessian::NoMembraneStress`]).
+    /// The start is a prediction, a straight-line extrapolation (inertial, `x + h v (+ …)`,
+    /// or quasi-static, the last sub-step's motion again) that stretches every rotating flap
+    /// at second order. That stretch is gone after the first iteration, but its tension's
+    /// geometric stiffness would make the first step resist the very rotation it has to
+    /// make, so the first iteration drops the membrane's stress term
+    /// ([`Hessian::NoMembraneStress`]).
     pub predicted_start: bool,
     /// Stop with [`NewtonFailure::ContactRoom`] when a contact Hessian does not fit the
     /// pattern (else its entries without room are dropped and counted).

@@ -110,6 +110,8 @@ pub struct Workspace {
     couplings: Vec<(usize, usize)>,
     /// Energy supplied to the sheet since the first sub-step.
     budget: Option<EnergyBudget>,
+    /// The last quasi-static sub-step's motion (the secant predictor's).
+    last_motion: Option<Motion>,
     /// Patterns built so far (each new topology or pin set builds one).
     pub patterns_built: usize,
 }
@@ -205,6 +207,38 @@ impl Workspace {
             self.patterns_built += 1;
         }
         Ok(())
+    }
+}
+
+/// One accepted sub-step's motion: free vertices went from `from` to `to` in `h`.
+struct Motion {
+    from: Vec<Vec3>,
+    to: Vec<Vec3>,
+    h: f64,
+}
+
+impl Motion {
+    /// The secant prediction of a quasi-static sub-step of length `h` from `x` (pinned
+    /// vertices `pins` at their targets): the last sub-step's motion again, scaled to `h`,
+    /// when the free vertices are where that sub-step left them (else `None`: surgery, a
+    /// state set from outside, or a rejected sub-step in between).
+    fn predict(&self, x: &[Vec3], pins: &Pins, h: f64) -> Option<Vec<Vec3>> {
+        let free = |v: &usize| !pins.is_pinned(*v);
+        if self.to.len() != x.len() || (0..x.len()).filter(free).any(|v| self.to[v] != x[v]) {
+            return None;
+        }
+        let r = h / self.h;
+        Some(
+            (0..x.len())
+                .map(|v| {
+                    if pins.is_pinned(v) {
+                        x[v]
+                    } else {
+                        x[v] + r * (self.to[v] - self.from[v])
+                    }
+                })
+                .collect(),
+        )
     }
 }
 
@@ -571,8 +605,14 @@ fn implicit_substep(
 ) -> Result<NewtonReport, SubstepFailure> {
     let n = state.len();
     let x_old = state.x.clone();
-    // Start from the inertial prediction (static: the current shape); pins at their targets.
-    let mut x = x_hat(params, state, h);
+    // Start from the inertial prediction (static: the last sub-step's motion again, or the
+    // current shape); pins at their targets.
+    let quasi_static = params.integrator == Integrator::QuasiStatic;
+    let secant = quasi_static
+        .then(|| ws.last_motion.as_ref()?.predict(&state.x, pins, h))
+        .flatten();
+    let predicted_start = !quasi_static || secant.is_some();
+    let mut x = secant.unwrap_or_else(|| x_hat(params, state, h));
     for (v, xv) in x.iter_mut().enumerate() {
         if let Some(t) = pins.target(v) {
             *xv = t;
@@ -607,7 +647,7 @@ fn implicit_substep(
             length,
             convergence: params.convergence,
             hessian: params.hessian,
-            predicted_start: params.integrator != Integrator::QuasiStatic,
+            predicted_start,
             contact_room: growths < MAX_PATTERN_GROWTHS,
         };
         let mut system = LinearSystem {
@@ -661,6 +701,13 @@ fn implicit_substep(
             state.v[v] = vn;
             state.a[v] = an;
         }
+    }
+    if quasi_static {
+        ws.last_motion = Some(Motion {
+            from: x_old,
+            to: x.clone(),
+            h,
+        });
     }
     state.x = x;
     Ok(rep)

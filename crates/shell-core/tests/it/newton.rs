@@ -1,6 +1,6 @@
 //! Newton's loop: where it stops (the contraction estimate against the true minimiser), the
-//! first iteration's Hessian from an inertial prediction, and a slow blow-up that Newton
-//! solves step by step but the run's energy budget catches.
+//! first iteration's Hessian from a predicted start, the quasi-static secant predictor, and
+//! a slow blow-up that Newton solves step by step but the run's energy budget catches.
 
 use fold_mesh::{Crease, InsertOptions, Mesh, Resolution};
 use shell_core::reference::{crease, Config, Outcome};
@@ -64,20 +64,20 @@ impl Flap {
     /// `n` steps of 1/30 s with `params`.
     fn run(&mut self, params: &SolverParams, n: usize) -> Vec<StepDiagnostics> {
         let mut ws = Workspace::new();
-        (0..n)
-            .map(|_| {
-                step(
-                    params,
-                    &mut self.model,
-                    &mut self.state,
-                    &self.pins,
-                    &self.schedule,
-                    1.0 / 30.0,
-                    &mut ws,
-                )
-                .unwrap()
-            })
-            .collect()
+        (0..n).map(|_| self.step(params, &mut ws)).collect()
+    }
+
+    fn step(&mut self, params: &SolverParams, ws: &mut Workspace) -> StepDiagnostics {
+        step(
+            params,
+            &mut self.model,
+            &mut self.state,
+            &self.pins,
+            &self.schedule,
+            1.0 / 30.0,
+            ws,
+        )
+        .unwrap()
     }
 }
 
@@ -148,6 +148,27 @@ fn the_first_iteration_without_membrane_stress_saves_iterations_on_a_rotating_fl
         let deg = angle[h].to_degrees();
         assert!((deg - 150.0).abs() < 2.0, "crease hinge {h} at {deg}°");
     }
+}
+
+/// Quasi-static steps start from the last step's motion again (the secant predictor of path
+/// following): the flap folds in a fraction of the Newton iterations it takes from the last
+/// equilibrium (a fresh workspace each step has no last motion), to the same equilibria.
+#[test]
+fn quasi_static_steps_start_from_the_last_motion() {
+    let params = SolverParams::new(Integrator::QuasiStatic);
+    let (mut a, mut b) = (Flap::new(), Flap::new());
+    let mut ws = Workspace::new();
+    let (mut na, mut nb) = (0, 0);
+    for _ in 0..12 {
+        na += a.step(&params, &mut ws).newton_iterations;
+        nb += b.step(&params, &mut Workspace::new()).newton_iterations;
+    }
+    assert!(
+        (na as f64) < 0.5 * nb as f64,
+        "Newton iterations: {na} from the last motion, {nb} from the last equilibrium"
+    );
+    let apart = max_distance(&a.state.x, &b.state.x);
+    assert!(apart < 1e-7, "the two runs end {apart:.3e} m apart");
 }
 
 /// Undamped Newmark on the 90° crease fold gains a little energy in every sub-step, each
