@@ -526,7 +526,7 @@ fn per_step_panel(area: &Area, rows: &[Row], before: &[Before]) -> Result<(), St
         }
         let old: Vec<(f64, f64)> = before
             .iter()
-            .filter(|b| b.integrator == name && b.reuse)
+            .filter(|b| b.integrator == name && !b.reuse)
             .filter_map(|b| Some((b.dofs?, b.ms)))
             .collect();
         if !old.is_empty() {
@@ -537,7 +537,7 @@ fn per_step_panel(area: &Area, rows: &[Row], before: &[Before]) -> Result<(), St
                 col.stroke_width(1),
             ))
             .map_err(e)?
-            .label(format!("{name}, before (reuse on)"))
+            .label(format!("{name}, before"))
             .legend(move |(x, y)| Cross::new((x + 10, y), 4, col));
             c.draw_series(old.iter().map(|&p| Cross::new(p, 4, col)))
                 .map_err(e)?;
