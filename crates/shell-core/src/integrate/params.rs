@@ -181,7 +181,7 @@ impl SolverParams {
             } else {
                 100
             },
-            step_tolerance: 1e-6,
+            step_tolerance: 1e-7,
             convergence: Convergence::default(),
             adaptive: !integrator.is_explicit(),
             min_substep_fraction: 1.0 / 1024.0,

@@ -89,7 +89,7 @@ fn max_distance(a: &[Vec3], b: &[Vec3]) -> f64 {
 }
 
 /// From the same state, one step at the default tolerance lands within that tolerance of
-/// the step's minimiser (found at a tolerance 10⁴ times tighter), while the flap rotates.
+/// the step's minimiser (found at a tolerance 10³ times tighter), while the flap rotates.
 #[test]
 fn newton_stops_within_its_tolerance_of_the_minimiser() {
     let mut flap = Flap::new();
