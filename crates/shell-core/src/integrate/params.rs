@@ -121,8 +121,9 @@ pub struct SolverParams {
     /// sub-step (a slow blow-up that gains a little in every sub-step).
     pub blowup_factor: f64,
     /// Which element Hessians Newton uses: [`HessianChoice::Adaptive`] (the default) takes
-    /// the exact Hessian and switches to the projected (positive-semidefinite) one for the
-    /// rest of a sub-step once an iteration needed a diagonal shift.
+    /// the exact Hessian (without the membrane's stress term in the first iteration from a
+    /// predicted start) and the projected (positive-semidefinite) one after an iteration
+    /// needed a diagonal shift, until the steps are short again.
     pub hessian: HessianChoice,
     /// The linear solver.
     pub linear: LinearOptions,
@@ -155,8 +156,8 @@ pub enum HessianChoice {
     /// need regularisation; [`Hessian::Projected`] is robust far from equilibrium and
     /// converges linearly where hinges stay far from their rest angle.
     Fixed(Hessian),
-    /// Exact (the first iteration from an inertial prediction without the membrane's stress
-    /// term, [`Hessian::NoMembraneStress`]) until an iteration needs a diagonal shift (the
+    /// Exact (the first iteration from a predicted start, inertial or the quasi-static
+    /// secant, without the membrane's stress term, [`Hessian::NoMembraneStress`]) until an iteration needs a diagonal shift (the
     /// matrix was indefinite), then projected until a full step moves no vertex by more
     /// than 10⁻³ mean edge lengths, then exact again: projected Hessians converge linearly
     /// where hinges are far from their rest angles, and near a stable minimum the exact one
