@@ -72,8 +72,6 @@ pub struct NewtonReport {
     pub contact_caps: usize,
     /// Contact Hessian entries the sparsity pattern had no room for (dropped).
     pub contact_dropped: usize,
-    /// Iterations that took projected Hessians.
-    pub projected_iterations: usize,
 }
 
 /// Buffers of the Newton loop, sized for one pattern.
@@ -331,9 +329,6 @@ pub(crate) fn minimize(
             }
             other => other?,
         };
-        if kinds.projecting {
-            rep.projected_iterations += 1;
-        }
         kinds.solved(direction.shifted);
         let buf = &mut *sys.buffers;
         let step_max = max_abs(&buf.dx);

@@ -738,7 +738,6 @@ fn merge(a: NewtonReport, b: NewtonReport) -> NewtonReport {
         line_search_seconds: a.line_search_seconds + b.line_search_seconds,
         contact_caps: a.contact_caps + b.contact_caps,
         contact_dropped: a.contact_dropped + b.contact_dropped,
-        projected_iterations: a.projected_iterations + b.projected_iterations,
         ..b
     }
 }
