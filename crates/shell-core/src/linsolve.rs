@@ -75,6 +75,10 @@ pub struct LinearSolver {
     have_factor: bool,
     /// Shift the current factor was computed with.
     shift: f64,
+    /// The rung of the last shift that factored (`1e-8 × 10^rung`): an indefinite matrix's
+    /// retries start a rung below it rather than at 1e-8 (the matrices of one run need
+    /// alike shifts).
+    last_rung: i32,
     mem: MemBuffer,
     shifted: Vec<f64>,
     /// Counters since creation.
@@ -143,6 +147,7 @@ impl LinearSolver {
             l_values,
             have_factor: false,
             shift: 0.0,
+            last_rung: 0,
             mem: MemBuffer::new(scratch),
             shifted: Vec::new(),
             stats: LinearStats {
@@ -163,9 +168,12 @@ impl LinearSolver {
         let t0 = std::time::Instant::now();
         let mean_diag =
             pat.diag.iter().map(|&d| values[d].abs()).sum::<f64>() / pat.n.max(1) as f64;
+        // Unshifted first, then `1e-8 × 10^rung` from a rung below the last that worked.
+        let mut rung: Option<i32> = None;
         let mut mu = 0.0;
         let mut first_failure = None;
         for attempt in 0..12 {
+            mu = rung.map_or(0.0, |k| 1e-8 * 10f64.powi(k));
             let a: &[f64] = if mu == 0.0 {
                 values
             } else {
@@ -203,6 +211,9 @@ impl LinearSolver {
                     }
                     self.have_factor = true;
                     self.shift = mu;
+                    if let Some(k) = rung {
+                        self.last_rung = k;
+                    }
                     self.stats.factor_seconds += t0.elapsed().as_secs_f64();
                     return Ok(());
                 }
@@ -210,9 +221,7 @@ impl LinearSolver {
                     first_failure = first_failure.or_else(|| self.failed_dof(index));
                 }
             }
-            if attempt < 11 {
-                mu = if mu == 0.0 { 1e-8 } else { mu * 10.0 };
-            }
+            rung = Some(rung.map_or((self.last_rung - 1).max(0), |k| k + 1));
         }
         self.have_factor = false;
         self.stats.factor_seconds += t0.elapsed().as_secs_f64();
@@ -412,6 +421,43 @@ mod tests {
         for bad in [0, 500, 3374] {
             assert_eq!(failing_dof(15, bad, true), bad);
         }
+    }
+
+    /// An indefinite matrix (the grid Laplacian's diagonal lowered below its stencil's
+    /// spread) factors with the shift 0.1 after eight failures from 1e-8 up; the next one
+    /// starts a decade below that shift, and solves the same system with the same shift.
+    #[test]
+    fn shifted_factorisations_start_from_the_last_shift_that_worked() {
+        let (pat, mut vals) = grid_laplacian(3);
+        for &d in &pat.diag {
+            vals[d] = 4.0;
+        }
+        let mut solver = LinearSolver::new(&pat).unwrap();
+        let b: Vec<f64> = (0..pat.n).map(|i| (i as f64 * 0.37).sin()).collect();
+        // Factorisations, shift and solution of one solve.
+        let solve = |solver: &mut LinearSolver, vals: &[f64]| {
+            let before = solver.stats.factorizations;
+            let mut x = vec![0.0; pat.n];
+            solver
+                .solve(&pat, vals, &b, &mut x, &LinearOptions::default())
+                .unwrap();
+            (solver.stats.factorizations - before, solver.shift, x)
+        };
+        let (first, shift1, x1) = solve(&mut solver, &vals);
+        let (second, shift2, x2) = solve(&mut solver, &vals);
+        assert_eq!(
+            (first, shift1),
+            (9, 1e-8 * 1e7),
+            "unshifted, then 1e-8 … 1e-1"
+        );
+        assert_eq!((second, shift2), (3, shift1), "unshifted, 1e-2, then 1e-1");
+        assert_eq!(x1, x2);
+        // A matrix that needs no shift still factors unshifted.
+        for &d in &pat.diag {
+            vals[d] = 6.5;
+        }
+        let (third, shift3, _) = solve(&mut solver, &vals);
+        assert_eq!((third, shift3), (1, 0.0));
     }
 
     #[test]
