@@ -130,7 +130,8 @@ fn run_folds_an_asset_and_writes_obj_and_fold() {
     let obj = std::fs::read_to_string(dir.join("valley-fold-in-half.obj")).unwrap();
     assert!(obj.lines().filter(|l| l.starts_with("f ")).count() > 100);
     assert!(!obj.contains("NaN"));
-    // The folded frame: every crease within 2° of its target (FOLD edge i is mesh edge i).
+    // The folded frame: every crease short of its 180° target by less than 3° (FOLD edge i
+    // is mesh edge i): contact stops it where the layers touch (`tests/assets.rs`).
     let fold =
         fold_mesh::fold_format::read_fold_file(dir.join("valley-fold-in-half.fold")).unwrap();
     fold.mesh.validate().unwrap();
@@ -139,7 +140,7 @@ fn run_folds_an_asset_and_writes_obj_and_fold() {
     for e in common::creases(&edges) {
         assert_eq!(e.kind, "V");
         assert!(
-            (e.measured - e.target).abs() < 2.0,
+            e.target == 180.0 && (0.0..3.0).contains(&(e.target - e.measured)),
             "{}° vs {}°",
             e.measured,
             e.target
@@ -266,7 +267,7 @@ fn crease_writes_the_flat_pattern_of_a_script() {
         .filter_map(|e| pat.mesh.edge_kind(e).crease().map(|c| c.angle_deg))
         .collect();
     assert!(
-        valleys.len() >= 10 && valleys.iter().all(|&a| a == 170.0),
+        valleys.len() >= 10 && valleys.iter().all(|&a| a == 180.0),
         "{valleys:?}"
     );
     // The crease line lies on y = 0.075 of the flat sheet.

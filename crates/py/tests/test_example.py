@@ -56,7 +56,11 @@ def test_sweep_waterbomb_example(repo: Path, tmp_path: Path) -> None:
     assert list(df["fold_percent"]) == [50.0, 50.0, 100.0, 100.0]
     assert list(df["paper.material"]) == ["kami", "cardstock"] * 2
     assert list(df["status"]) == ["ok"] * 4
-    # The waterbomb folds to its targets at 100 %: the crease error is small there.
-    assert (df["crease_error_max"][df["fold_percent"] == 100] < 1.0).all()
+    # At 100 % the waterbomb base folds flat: its creases stop short of 180° where contact
+    # holds the layers a thickness apart, farther for cardstock (0.3 mm) than for kami
+    # (0.07 mm).
+    full = df[df["fold_percent"] == 100].set_index("paper.material")["crease_error_max"]
+    assert full["kami"] < 1.0
+    assert full["kami"] < full["cardstock"] < 5.0
     has_mpl = importlib.util.find_spec("matplotlib") is not None
     assert (tmp_path / "sweep_waterbomb.png").is_file() == has_mpl

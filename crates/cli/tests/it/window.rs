@@ -554,9 +554,11 @@ fn a_recording_plays_back_to_its_last_frame_with_the_topology_it_had() {
         differing(&first, &last) > 400 * 300 / 100,
         "playback did not reach the folded frames"
     );
+    // Paper of either side is warm (its red above its blue: the orange front, the cream back
+    // also where shaded); the background and the panels are grey or bluish.
     assert!(
         last.pixels()
-            .filter(|p| p.0[0] > 150 && p.0[1] < 120)
+            .filter(|p| u16::from(p.0[0]) >= u16::from(p.0[2]) + 8)
             .count()
             > 200,
         "no paper in the last frame"

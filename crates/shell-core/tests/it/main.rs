@@ -4,11 +4,13 @@
 mod common;
 
 mod assembly;
+mod contact_bases;
 mod contact_fold;
 mod contact_friction;
 mod contact_kernels;
 mod cylinder;
 mod fd_elements;
+mod independent;
 mod invariance;
 mod known_values;
 mod material;
