@@ -351,6 +351,16 @@ fn every_script_error_names_its_place_exits_2_and_writes_nothing() {
             &["explicit.toml:9:", "contact needs an implicit integrator"],
         ),
         (
+            "through.toml",
+            format!("{PAPER}\n[[step]]\nop = \"fold-through\"\nfrom = [0.05, 0]\nto = [0.05, 0.3]\nangle = 90\n"),
+            &["through.toml:6:", "step 1", "(0.05, 0.3)", "outside"],
+        ),
+        (
+            "through0.toml",
+            format!("{PAPER}\n[[step]]\nop = \"fold-through\"\nfrom = \"center\"\nto = \"center\"\nangle = 90\n"),
+            &["through0.toml:6:", "step 1", "zero length"],
+        ),
+        (
             "sequence.toml",
             format!("{PAPER}\n[[step]]\nop = \"fold-creases\"\nfolds = [0]\nangles = [90, 45]\n"),
             &["sequence.toml:6:", "step 1", "2 angles for 1 folds"],

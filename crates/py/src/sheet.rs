@@ -245,6 +245,9 @@ struct SolverArgs<'a> {
 }
 
 /// A fold's creases from `(from, to, angle)` triples.
+/// A crease cut by a fold through layers: its ends on the flat sheet and its angle.
+type CutCrease = ((f64, f64), (f64, f64), f64);
+
 type CreaseArgs = Vec<(PointArg, PointArg, f64)>;
 
 impl Sheet {
@@ -627,6 +630,46 @@ impl Sheet {
             angle,
         )];
         self.fold_impl(py, c, duration, ramp, tan)
+    }
+
+    /// A fold given on the folded paper, through every layer it crosses: the line through
+    /// where the material points `from_` and `to` are now, cutting straight down through
+    /// the layers. Each layer gets a crease; layers facing as the layer of `from_` and `to`
+    /// fold by `angle` degrees (+ valley), the others by `-angle`. The creases ramp over
+    /// `duration` seconds from now and get the next fold ids. Returns the creases cut, as
+    /// `[((x0, y0), (x1, y1), angle), ...]` on the flat sheet. No time passes.
+    #[pyo3(signature = (from_, to, angle, duration=1.0, *, ramp="linear", tan=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn fold_through(
+        &mut self,
+        py: Python<'_>,
+        from_: &Bound<'_, PyAny>,
+        to: &Bound<'_, PyAny>,
+        angle: f64,
+        duration: f64,
+        ramp: &str,
+        tan: bool,
+    ) -> PyResult<Vec<CutCrease>> {
+        let ramp = ramp_of(ramp)?;
+        let fold = shell_core::LayerFold {
+            from: self.resolve(&extract_point(from_, "from_")?)?,
+            to: self.resolve(&extract_point(to, "to")?)?,
+            angle_deg: angle,
+        };
+        let sim = &mut self.sim;
+        let lines = py
+            .detach(|| {
+                no_panic(|| {
+                    let lines = sim.layer_creases(&fold)?;
+                    sim.fold(&lines, duration, ramp, param_of(tan))?;
+                    Ok::<_, shell_core::SimError>(lines)
+                })
+            })?
+            .map_err(|e| sim_error(&e))?;
+        Ok(lines
+            .iter()
+            .map(|c| ((c.from[0], c.from[1]), (c.to[0], c.to[1]), c.angle_deg))
+            .collect())
     }
 
     /// Several creases `[(from_, to, angle), ...]` that fold together over `duration`.

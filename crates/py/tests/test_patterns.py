@@ -65,6 +65,26 @@ def test_fold_creases_folds_a_sequence_by_fold_id() -> None:
         sheet.fold_creases([0], [10.0], angle=10.0)
 
 
+def test_fold_through_creases_both_layers_of_a_folded_strip() -> None:
+    sheet = Sheet.rectangle(0.2, 0.04, "kami", 0.005)
+    sheet.pin(region=((0.06, 0.0), (0.09, 0.04)))
+    sheet.fold((0.1, 0.0), (0.1, 0.04), 180.0, duration=1.0)
+    sheet.run(1.5)
+    creases = sheet.fold_through((0.15, 0.0), (0.15, 0.04), 180.0, duration=0.5)
+    # One crease in each layer: on the top layer where the line was given, valley; under it
+    # on the bottom layer (facing the other way), mountain.
+    by_u = sorted(creases, key=lambda c: c[0][0])
+    assert len(by_u) == 2
+    (b0, b1, bottom), (t0, t1, top) = by_u
+    assert (top, bottom) == (180.0, -180.0)
+    assert t0[0] == pytest.approx(0.15) and t1[0] == pytest.approx(0.15)
+    assert b0[0] == pytest.approx(0.05, abs=5e-4) and b1[0] == pytest.approx(0.05, abs=5e-4)
+    folds = sheet.edge_folds
+    assert set(folds[folds >= 0].tolist()) == {0, 1, 2}
+    with pytest.raises(ValueError, match="outside the 0.2 × 0.04 m paper"):
+        sheet.fold_through((0.15, 0.0), (0.25, 0.04), 90.0)
+
+
 def test_pins_move_to_their_targets_over_the_next_step() -> None:
     sheet = Sheet.rectangle(0.1, 0.05, "kami", 0.01, integrator="quasi-static", dt=0.1)
     sheet.pin(region=((0.0, 0.0), (0.0, 0.05)))

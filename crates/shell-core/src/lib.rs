@@ -30,6 +30,7 @@ mod diagnostics;
 mod dual;
 pub mod energy;
 mod error;
+mod fold_through;
 pub mod integrate;
 pub mod linsolve;
 mod material;
@@ -50,6 +51,7 @@ pub use sink::{DenseSink, ElementSink, GradientSink, NullSink, TripletSink};
 
 pub use constraints::Pins;
 pub use diagnostics::StepDiagnostics;
+pub use fold_through::LayerFold;
 pub use integrate::{
     settle, step, Convergence, Damping, HessianChoice, Integrator, NewtonFailure, SettleReport,
     SolverParams, StepError, SubstepFailure, Workspace,

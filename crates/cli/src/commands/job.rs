@@ -102,6 +102,7 @@ fn planned_time(steps: &[Step], dt: f64) -> f64 {
             Step::Fold(f) => f.duration,
             Step::FoldAll(f) => f.duration,
             Step::FoldCreases(f) => f.duration,
+            Step::FoldThrough(f) => f.duration,
             Step::Settle(s) => s.steps.map_or(s.duration, |n| n as f64 * dt),
             Step::Pin(_) | Step::Unpin(_) | Step::AddVertex(_) => 0.0,
         })
@@ -113,6 +114,7 @@ fn op_name(s: &Step) -> &'static str {
         Step::Fold(_) => "fold",
         Step::FoldAll(_) => "fold-all",
         Step::FoldCreases(_) => "fold-creases",
+        Step::FoldThrough(_) => "fold-through",
         Step::Pin(_) => "pin",
         Step::Unpin(_) => "unpin",
         Step::Settle(_) => "settle",

@@ -2,7 +2,7 @@
 module by ``python -m mypy.stubtest shellfold``."""
 
 import os
-from typing import Callable, Iterable, Optional, Sequence, Tuple, Union, final
+from typing import Callable, Iterable, List, Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -140,6 +140,16 @@ class Sheet:
         ramp: str = "linear",
         tan: bool = False,
     ) -> None: ...
+    def fold_through(
+        self,
+        from_: _Point,
+        to: _Point,
+        angle: float,
+        duration: float = 1.0,
+        *,
+        ramp: str = "linear",
+        tan: bool = False,
+    ) -> List[Tuple[Tuple[float, float], Tuple[float, float], float]]: ...
     def fold_many(
         self,
         creases: Iterable[Tuple[_Point, _Point, float]],

@@ -122,6 +122,18 @@ pub fn begin_step(script: &Script, k: usize, sim: &mut Simulation) -> Result<Ste
             sim.fold_pattern(f.percent / 100.0, f.duration, f.ramp, param_of(f.tan))?;
             StepRun::for_duration(dt, f.duration, false)
         }
+        Step::FoldThrough(f) => {
+            let fold = crate::LayerFold {
+                from: resolve(&f.from, w, h).map_err(SimError::Invalid)?,
+                to: resolve(&f.to, w, h).map_err(SimError::Invalid)?,
+                angle_deg: f.angle,
+            };
+            sim.fold_through(&fold, f.duration, f.ramp, param_of(f.tan))?;
+            StepRun {
+                surgery: true,
+                ..StepRun::for_duration(dt, f.duration, false)
+            }
+        }
         Step::FoldCreases(f) => {
             let angles = f.crease_angles().map_err(SimError::Invalid)?;
             let folds: Vec<FoldId> = f.folds.iter().map(|&i| FoldId(i)).collect();

@@ -17,6 +17,6 @@ pub use parse::{parse_script, resolve, ScriptError};
 pub use pattern::{pattern_script, pattern_sheet, PatternRun};
 pub use types::{
     default_edge_length, AddVertexStep, ContactSpec, CreaseSpec, FoldAllStep, FoldCreasesStep,
-    FoldStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RegionSpec, Script, SegmentSpec,
-    SettleStep, SolverSpec, Step, ViewTable, DEFAULT_DT,
+    FoldStep, FoldThroughStep, MaterialSpec, MeshSpec, PaperSpec, PinSpec, Point, RegionSpec,
+    Script, SegmentSpec, SettleStep, SolverSpec, Step, ViewTable, DEFAULT_DT,
 };

@@ -256,6 +256,30 @@ fn check_step(st: &Step, w: f64, h: f64) -> Result<(), String> {
             }
         }
         Step::FoldCreases(f) => f.check()?,
+        Step::FoldThrough(f) => {
+            let (a, b) = (resolve(&f.from, w, h)?, resolve(&f.to, w, h)?);
+            if a == b {
+                return Err(format!(
+                    "fold-through from ({}, {}) to ({}, {}) has zero length",
+                    a[0], a[1], b[0], b[1]
+                ));
+            }
+            if !(f.angle.is_finite() && f.angle.abs() <= 180.0) {
+                return Err(format!(
+                    "fold-through angle {}° is outside [−180, 180]",
+                    f.angle
+                ));
+            }
+            if f.tan && f.angle.abs() >= 180.0 {
+                return Err(format!("fold-through angle {}° with tan = true: 2 tan(θ/2) is infinite at ±180°; use at most 179.9", f.angle));
+            }
+            if !(f.duration.is_finite() && f.duration >= 0.0) {
+                return Err(format!(
+                    "fold-through duration {} s must be ≥ 0",
+                    f.duration
+                ));
+            }
+        }
         Step::Settle(s) => {
             if !(s.duration.is_finite() && s.duration > 0.0) {
                 return Err(format!("settle duration {} s must be positive", s.duration));

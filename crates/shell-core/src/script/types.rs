@@ -264,6 +264,8 @@ pub enum Step {
     FoldAll(FoldAllStep),
     /// Fold chosen creases (by fold id) to chosen angles: one step of a folding sequence.
     FoldCreases(FoldCreasesStep),
+    /// A fold given on the folded paper, through every layer its line crosses.
+    FoldThrough(FoldThroughStep),
     /// Make material points vertices (nothing else changes).
     AddVertex(AddVertexStep),
 }
@@ -275,6 +277,34 @@ pub enum Step {
 pub struct AddVertexStep {
     /// The points.
     pub at: Vec<Point>,
+}
+
+/// `op = "fold-through"`: a fold given on the folded paper, through every layer it crosses
+/// ([`crate::Simulation::fold_through`]): the line through where the material points
+/// `from` and `to` are now, cutting straight down through the layers (the plane holding the
+/// line and the normal of the layer they lie on). Each layer gets a crease along the cut;
+/// layers facing as the layer of `from` and `to` does fold by `angle`, the others by
+/// `−angle`. The creases ramp over `duration` like a `fold`'s; they are numbered as fold ids
+/// in the order of the cut, after those cut before.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct FoldThroughStep {
+    /// A point of the fold line on the flat sheet (where it is now defines the line).
+    pub from: Point,
+    /// Another point of the fold line.
+    pub to: Point,
+    /// Fold angle (degrees, + valley, − mountain) of the creases in layers facing as the
+    /// layer of `from` and `to`; the others fold the other way.
+    pub angle: f64,
+    /// Seconds over which the rest angles ramp. Default 1.
+    #[serde(default = "default_duration")]
+    pub duration: f64,
+    /// "linear" (default) or "smoothstep".
+    #[serde(default)]
+    pub ramp: Ramp,
+    /// Use 2 tan(θ/2) for these creases (stiffer near 180°; no ±180° targets).
+    #[serde(default)]
+    pub tan: bool,
 }
 
 /// `op = "fold-creases"`: the creases of the folds named ramp together to their angles (a

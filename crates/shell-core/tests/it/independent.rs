@@ -9,7 +9,8 @@
 //!   (Möller–Trumbore) on random pairs;
 //! - point–triangle and segment–segment distances (closest points, Ericson's *Real-Time
 //!   Collision Detection* §5.1.5 and §5.1.9), unit-tested there on pairs with known distances;
-//! - [`PairSet`]: the pairs of one sheet that contact must keep apart.
+//! - [`PairSet`]: the pairs of one sheet that contact must keep apart;
+//! - [`layers_at`]: where a line meets the faces, for counting the layers of a stack.
 
 use shell_core::Vec3;
 
@@ -396,4 +397,60 @@ pub(crate) fn crossing_faces(faces: &[[usize; 3]], x: &[Vec3]) -> Vec<(usize, us
         }
     }
     out
+}
+
+/// The centroid of the points and the unit normal of the plane that fits them best (least
+/// squares).
+pub(crate) fn best_plane(x: &[Vec3]) -> (Vec3, Vec3) {
+    let c = x.iter().fold(Vec3::zeros(), |s, p| s + p) / x.len() as f64;
+    let mut m = nalgebra::Matrix3::<f64>::zeros();
+    for p in x {
+        let d = p - c;
+        m += d * d.transpose();
+    }
+    let e = m.symmetric_eigen();
+    (c, e.eigenvectors.column(e.eigenvalues.imin()).into_owned())
+}
+
+/// A face met by a line: where along the line, and which face.
+pub(crate) struct Hit {
+    pub(crate) height: f64,
+    pub(crate) face: usize,
+}
+
+/// Where the line through `p` along the unit vector `n` meets the faces, in order along
+/// `n`; hits closer than 0.1 t along the line are one layer (a shared edge or vertex).
+pub(crate) fn layers_at(p: &Vec3, n: &Vec3, faces: &[[usize; 3]], x: &[Vec3], t: f64) -> Vec<Hit> {
+    let e1 = n
+        .cross(&if n.x.abs() < 0.9 {
+            Vec3::x()
+        } else {
+            Vec3::y()
+        })
+        .normalize();
+    let e2 = n.cross(&e1);
+    let flat = |q: &Vec3| [(q - p).dot(&e1), (q - p).dot(&e2)];
+    let mut hits = Vec::new();
+    for (fi, f) in faces.iter().enumerate() {
+        let [a, b, c] = f.map(|v| flat(&x[v]));
+        let area = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+        if area.abs() < 1e-16 {
+            continue;
+        }
+        // Barycentric coordinates of the line (the origin of the plane) in the projection.
+        let lb = (a[1] * c[0] - a[0] * c[1]) / area;
+        let lc = (a[0] * b[1] - a[1] * b[0]) / area;
+        let la = 1.0 - lb - lc;
+        if la >= 0.0 && lb >= 0.0 && lc >= 0.0 {
+            let height = [la, lb, lc]
+                .iter()
+                .zip(f)
+                .map(|(l, &v)| l * (x[v] - p).dot(n))
+                .sum();
+            hits.push(Hit { height, face: fi });
+        }
+    }
+    hits.sort_by(|a, b| a.height.total_cmp(&b.height));
+    hits.dedup_by(|b, a| b.height - a.height < 0.1 * t);
+    hits
 }

@@ -10,6 +10,7 @@ mod contact_friction;
 mod contact_kernels;
 mod cylinder;
 mod fd_elements;
+mod fold_through;
 mod independent;
 mod invariance;
 mod known_values;

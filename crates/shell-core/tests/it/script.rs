@@ -102,6 +102,80 @@ fn a_fold_creases_step_refolds_a_scripts_crease_by_its_fold_id() {
     assert!(n > 0);
 }
 
+/// A `fold-through` step on a strip folded in half cuts one crease in each layer, at the
+/// place of the fold line in 3D, with opposite signs, numbered after the first fold.
+#[test]
+fn a_fold_through_step_creases_both_layers_of_a_folded_strip() {
+    let text = r#"
+[paper]
+width = 0.2
+height = 0.04
+material = "kami"
+mesh = { edge_length = 0.005 }
+
+[[step]]
+op = "pin"
+region = { min = [0.06, 0.0], max = [0.09, 0.04] }
+
+[[step]]
+op = "fold"
+from = [0.1, 0.0]
+to = [0.1, 0.04]
+angle = 180
+
+[[step]]
+op = "settle"
+duration = 0.5
+
+[[step]]
+op = "fold-through"
+from = [0.15, 0.0]
+to = [0.15, 0.04]
+angle = 180
+duration = 0.5
+
+[[step]]
+op = "settle"
+duration = 0.2
+"#;
+    let script = parse_script(text, "through.toml").unwrap();
+    let mut sim = build(&script).unwrap();
+    let mut surgeries = 0;
+    apply(&script, &mut sim, |_, e| {
+        if let ScriptEvent::Surgery = e {
+            surgeries += 1;
+        }
+        std::ops::ControlFlow::Continue(())
+    })
+    .unwrap();
+    assert_eq!(surgeries, 2);
+    // Fold ids 1 and 2 are the new creases: one on u = 0.15 (valley), one near u = 0.05
+    // (mountain).
+    let mesh = sim.mesh();
+    let rest = sim.model().rest_angles();
+    let mut found = std::collections::BTreeMap::new();
+    for (i, h) in sim.model().hinges().iter().enumerate() {
+        let Some(c) = h.kind.crease() else { continue };
+        let [a, b] = [h.verts[0], h.verts[1]].map(|v| mesh.uv(v));
+        let u = 0.5 * (a[0] + b[0]);
+        let e = found.entry(c.fold.0).or_insert((u, u, rest[i]));
+        e.0 = e.0.min(u);
+        e.1 = e.1.max(u);
+        assert_eq!(e.2, rest[i], "fold {} has two targets", c.fold.0);
+    }
+    let folds: Vec<u32> = found.keys().copied().collect();
+    assert_eq!(folds, [0, 1, 2], "{found:?}");
+    let pi = std::f64::consts::PI;
+    let near = |k: u32, u: f64, target: f64| {
+        let (lo, hi, r) = found[&k];
+        (lo - u).abs() < 1e-3 && (hi - u).abs() < 1e-3 && r == target
+    };
+    assert!(near(0, 0.1, pi), "{found:?}");
+    let (top, bottom) = if near(1, 0.15, pi) { (1, 2) } else { (2, 1) };
+    assert!(near(top, 0.15, pi), "{found:?}");
+    assert!(near(bottom, 0.05, -pi), "{found:?}");
+}
+
 #[test]
 fn the_same_script_in_json_parses_alike() {
     let toml_script = parse_script(HALF, "half.toml").unwrap();

@@ -1,0 +1,369 @@
+//! Folds through layers: a fold given on the folded paper, as origami instructions give it
+//! ("fold the flap up, through both layers"), turned into creases of the flat sheet.
+//!
+//! The fold is a line on the folded model through two material points `from` and `to` (where
+//! they are now), and its cutting plane holds that line and the normal of the layer they
+//! lie on (taken at their material midpoint): the plane cuts straight down through a stack
+//! of layers. Every face the plane crosses contributes the segment where it cuts the face,
+//! mapped back to material coordinates by linear interpolation along the face's edges, so
+//! the pieces of neighbouring faces meet exactly (they share the point on their common
+//! edge). The pieces are chained, and a chain is split where the paper's orientation
+//! changes (a layer facing the other way across an existing crease) and where it bends in
+//! material space (at existing creases); each straight run becomes one [`CreaseLine`].
+//!
+//! Signs: a crease folds the paper's front (the +z side of the flat sheet) onto itself when
+//! valley (positive). Folding a stack together, layers facing the same way as the reference
+//! layer (their front normal has a positive component along the reference normal) fold by
+//! `angle`, the others by `−angle`: a valley on the top layer is a mountain on a layer
+//! lying face down under it.
+
+use std::collections::HashMap;
+
+use crate::{CreaseLine, SimError, Simulation, Vec3};
+
+/// A fold on the folded paper (see the module documentation).
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct LayerFold {
+    /// A point of the fold line, in material coordinates (m).
+    pub from: [f64; 2],
+    /// Another point of the fold line, in material coordinates (m).
+    pub to: [f64; 2],
+    /// Fold angle in degrees for layers facing as the layer of `from` and `to` does
+    /// (+ valley, − mountain, |angle| ≤ 180); layers facing the other way get its negative.
+    pub angle_deg: f64,
+}
+
+/// Where the cutting plane meets a face's boundary: at a vertex on the plane, or inside an
+/// edge (its vertices in increasing order).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+enum CutPoint {
+    Vertex(usize),
+    Edge(usize, usize),
+}
+
+/// A face's piece of the cut: its two ends and the face's orientation against the reference
+/// layer (+1 facing the same way, −1 the other).
+#[derive(Copy, Clone, Debug)]
+struct Piece {
+    ends: [CutPoint; 2],
+    facing: i8,
+}
+
+/// The plane of a fold: through `point`, normal `normal` (unit); `reference` is the front
+/// normal of the layer the fold was given on, which the plane holds.
+#[derive(Copy, Clone, Debug)]
+struct Plane {
+    point: Vec3,
+    normal: Vec3,
+    reference: Vec3,
+}
+
+impl Simulation {
+    /// The creases of the flat sheet that fold `fold` through every layer its plane meets
+    /// (see the module documentation), with their signs.
+    ///
+    /// # Errors
+    /// [`SimError::Invalid`] for a point off the sheet, coinciding points, a line along the
+    /// layer's normal, an angle outside [−180°, 180°], or a plane that meets no layer.
+    pub fn layer_creases(&self, fold: &LayerFold) -> Result<Vec<CreaseLine>, SimError> {
+        if !(fold.angle_deg.is_finite() && fold.angle_deg.abs() <= 180.0) {
+            return Err(SimError::Invalid(format!(
+                "fold angle {}° is outside [−180°, 180°]",
+                fold.angle_deg
+            )));
+        }
+        let plane = self.fold_plane(fold)?;
+        let pieces = self.cut_pieces(&plane);
+        if pieces.is_empty() {
+            return Err(SimError::Invalid(format!(
+                "the fold line from ({}, {}) to ({}, {}) meets no layer of the paper",
+                fold.from[0], fold.from[1], fold.to[0], fold.to[1]
+            )));
+        }
+        let uv_of = |p: CutPoint| self.material_point(p, &plane);
+        let tolerance = 0.02 * self.mean_edge_length();
+        let mut lines = Vec::new();
+        for chain in chains(&pieces) {
+            for run in split_by_facing(&chain, &pieces) {
+                let points: Vec<[f64; 2]> = run.points.iter().map(|&p| uv_of(p)).collect();
+                let angle_deg = fold.angle_deg * f64::from(run.facing);
+                for [from, to] in straight_runs(&points, tolerance) {
+                    lines.push(CreaseLine {
+                        from,
+                        to,
+                        angle_deg,
+                    });
+                }
+            }
+        }
+        Ok(lines)
+    }
+
+    /// Cuts the creases of `fold` through every layer its plane meets and ramps them over
+    /// `duration` as [`Simulation::fold`] does; returns their fold ids.
+    ///
+    /// # Errors
+    /// As [`Simulation::layer_creases`] and [`Simulation::fold`].
+    pub fn fold_through(
+        &mut self,
+        fold: &LayerFold,
+        duration: f64,
+        ramp: crate::Ramp,
+        param: crate::AngleParam,
+    ) -> Result<Vec<fold_mesh::FoldId>, SimError> {
+        let lines = self.layer_creases(fold)?;
+        self.fold(&lines, duration, ramp, param)
+    }
+
+    /// The current position of material point `p` and the front normal of its face (of the
+    /// faces holding `p`, the one it lies deepest inside).
+    fn placed(&self, p: [f64; 2], name: &str) -> Result<(Vec3, Vec3), SimError> {
+        let x = &self.state().x;
+        let uv = self.mesh().uvs();
+        let mut best: Option<(f64, [usize; 3], [f64; 3])> = None;
+        for f in self.model().faces() {
+            let [a, b, c] = f.map(|v| uv[v]);
+            let area = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
+            if area.abs() < 1e-300 {
+                continue;
+            }
+            let wb = ((p[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (p[1] - a[1])) / area;
+            let wc = ((b[0] - a[0]) * (p[1] - a[1]) - (p[0] - a[0]) * (b[1] - a[1])) / area;
+            let w = [1.0 - wb - wc, wb, wc];
+            let depth = w.iter().copied().fold(f64::INFINITY, f64::min);
+            if best.is_none_or(|(d, _, _)| depth > d) {
+                best = Some((depth, *f, w));
+            }
+        }
+        let Some((_, vs, w)) = best.filter(|(d, _, _)| *d >= -1e-9) else {
+            return Err(SimError::Invalid(format!(
+                "fold line {name} ({}, {}) is not on the sheet",
+                p[0], p[1]
+            )));
+        };
+        let at = vs
+            .iter()
+            .zip(w)
+            .fold(Vec3::zeros(), |s, (&v, w)| s + x[v] * w);
+        let n = (x[vs[1]] - x[vs[0]]).cross(&(x[vs[2]] - x[vs[0]]));
+        Ok((at, n.normalize()))
+    }
+
+    fn fold_plane(&self, fold: &LayerFold) -> Result<Plane, SimError> {
+        let (a, _) = self.placed(fold.from, "start")?;
+        let (b, _) = self.placed(fold.to, "end")?;
+        let mid = [
+            0.5 * (fold.from[0] + fold.to[0]),
+            0.5 * (fold.from[1] + fold.to[1]),
+        ];
+        let (_, n) = self.placed(mid, "midpoint")?;
+        let along = b - a;
+        let scale = self.mean_edge_length();
+        if along.norm() < 1e-3 * scale {
+            return Err(SimError::Invalid(format!(
+                "the fold line's points ({}, {}) and ({}, {}) lie at the same place of the \
+                 folded paper",
+                fold.from[0], fold.from[1], fold.to[0], fold.to[1]
+            )));
+        }
+        let normal = along.cross(&n);
+        if normal.norm() < 1e-6 * along.norm() {
+            return Err(SimError::Invalid(
+                "the fold line runs along the layer's normal, not across the paper".into(),
+            ));
+        }
+        Ok(Plane {
+            point: a,
+            normal: normal.normalize(),
+            reference: n,
+        })
+    }
+
+    fn mean_edge_length(&self) -> f64 {
+        let mesh = self.mesh();
+        let uv = mesh.uvs();
+        let faces = self.model().faces();
+        let sum: f64 = faces
+            .iter()
+            .map(|f| {
+                let d = |i: usize, j: usize| {
+                    (uv[f[i]][0] - uv[f[j]][0]).hypot(uv[f[i]][1] - uv[f[j]][1])
+                };
+                d(0, 1) + d(1, 2) + d(2, 0)
+            })
+            .sum();
+        sum / (3 * faces.len().max(1)) as f64
+    }
+
+    /// Every face's piece of the cut by `plane`.
+    fn cut_pieces(&self, plane: &Plane) -> Vec<Piece> {
+        let x = &self.state().x;
+        let zero = 1e-9 * self.mean_edge_length();
+        let side = |v: usize| {
+            let s = plane.normal.dot(&(x[v] - plane.point));
+            if s.abs() <= zero {
+                0.0
+            } else {
+                s
+            }
+        };
+        let mut pieces = Vec::new();
+        let mut seen = std::collections::HashSet::new();
+        for f in self.model().faces() {
+            let s = f.map(side);
+            let mut ends = Vec::new();
+            for k in 0..3 {
+                let (a, b) = (f[k], f[(k + 1) % 3]);
+                if s[k] == 0.0 {
+                    ends.push(CutPoint::Vertex(a));
+                } else if s[(k + 1) % 3] != 0.0 && (s[k] < 0.0) != (s[(k + 1) % 3] < 0.0) {
+                    ends.push(CutPoint::Edge(a.min(b), a.max(b)));
+                }
+            }
+            if ends.len() != 2 {
+                continue;
+            }
+            ends.sort();
+            if !seen.insert((ends[0], ends[1])) {
+                continue;
+            }
+            let n = (x[f[1]] - x[f[0]]).cross(&(x[f[2]] - x[f[0]]));
+            pieces.push(Piece {
+                ends: [ends[0], ends[1]],
+                facing: if n.dot(&plane.reference) >= 0.0 {
+                    1
+                } else {
+                    -1
+                },
+            });
+        }
+        pieces
+    }
+
+    /// The material point of a cut point.
+    fn material_point(&self, p: CutPoint, plane: &Plane) -> [f64; 2] {
+        let uv = self.mesh().uvs();
+        match p {
+            CutPoint::Vertex(v) => uv[v],
+            CutPoint::Edge(a, b) => {
+                let x = &self.state().x;
+                let sa = plane.normal.dot(&(x[a] - plane.point));
+                let sb = plane.normal.dot(&(x[b] - plane.point));
+                let t = sa / (sa - sb);
+                [
+                    uv[a][0] + t * (uv[b][0] - uv[a][0]),
+                    uv[a][1] + t * (uv[b][1] - uv[a][1]),
+                ]
+            }
+        }
+    }
+}
+
+/// A run of a chain facing one way: its cut points in order.
+struct Run {
+    points: Vec<CutPoint>,
+    facing: i8,
+}
+
+/// The pieces joined end to end into chains: each chain lists its pieces in order, with the
+/// cut point it starts from. Open chains start at an end (a cut point of one piece); closed
+/// ones anywhere. Deterministic: chains start from the smallest free end.
+fn chains(pieces: &[Piece]) -> Vec<Vec<(CutPoint, usize)>> {
+    let mut at: HashMap<CutPoint, Vec<usize>> = HashMap::new();
+    for (i, p) in pieces.iter().enumerate() {
+        for e in p.ends {
+            at.entry(e).or_default().push(i);
+        }
+    }
+    let mut ends: Vec<CutPoint> = at
+        .iter()
+        .filter(|(_, v)| v.len() == 1)
+        .map(|(k, _)| *k)
+        .collect();
+    ends.sort();
+    let mut used = vec![false; pieces.len()];
+    let mut out = Vec::new();
+    let walk = |start: CutPoint, used: &mut Vec<bool>| {
+        let mut chain = Vec::new();
+        let mut here = start;
+        while let Some(&i) = at[&here].iter().find(|&&i| !used[i]) {
+            used[i] = true;
+            chain.push((here, i));
+            let [a, b] = pieces[i].ends;
+            here = if a == here { b } else { a };
+        }
+        chain.push((here, usize::MAX));
+        chain
+    };
+    for e in ends {
+        if at[&e].iter().any(|&i| !used[i]) {
+            out.push(walk(e, &mut used));
+        }
+    }
+    for i in 0..pieces.len() {
+        if !used[i] {
+            let start = pieces[i].ends[0];
+            out.push(walk(start, &mut used));
+        }
+    }
+    out
+}
+
+/// A chain split where the facing of its pieces changes.
+fn split_by_facing(chain: &[(CutPoint, usize)], pieces: &[Piece]) -> Vec<Run> {
+    let mut runs: Vec<Run> = Vec::new();
+    for w in chain.windows(2) {
+        let ((from, i), (to, _)) = (w[0], w[1]);
+        let facing = pieces[i].facing;
+        match runs.last_mut() {
+            Some(r) if r.facing == facing => r.points.push(to),
+            _ => runs.push(Run {
+                points: vec![from, to],
+                facing,
+            }),
+        }
+    }
+    runs
+}
+
+/// Distance from `p` to the segment `a`–`b`.
+fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let len2 = d[0] * d[0] + d[1] * d[1];
+    let t = if len2 > 0.0 {
+        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p[0] - a[0] - t * d[0]).hypot(p[1] - a[1] - t * d[1])
+}
+
+/// The straight pieces of a polyline (Douglas–Peucker: a piece is split at its farthest
+/// point while that lies more than `tolerance` off it); pieces shorter than `tolerance` are
+/// dropped.
+fn straight_runs(points: &[[f64; 2]], tolerance: f64) -> Vec<[[f64; 2]; 2]> {
+    fn split(points: &[[f64; 2]], tolerance: f64, out: &mut Vec<usize>, lo: usize, hi: usize) {
+        let (a, b) = (points[lo], points[hi]);
+        let far = (lo + 1..hi)
+            .map(|k| (k, point_segment_distance(points[k], a, b)))
+            .max_by(|x, y| x.1.total_cmp(&y.1));
+        if let Some((k, d)) = far {
+            if d > tolerance {
+                split(points, tolerance, out, lo, k);
+                out.push(k);
+                split(points, tolerance, out, k, hi);
+            }
+        }
+    }
+    if points.len() < 2 {
+        return Vec::new();
+    }
+    let mut breaks = vec![0];
+    split(points, tolerance, &mut breaks, 0, points.len() - 1);
+    breaks.push(points.len() - 1);
+    breaks
+        .windows(2)
+        .map(|w| [points[w[0]], points[w[1]]])
+        .filter(|[a, b]| (a[0] - b[0]).hypot(a[1] - b[1]) > tolerance)
+        .collect()
+}
