@@ -636,9 +636,10 @@ impl Sheet {
     /// where the material points `from_` and `to` are now, cutting straight down through
     /// the layers. Each layer gets a crease; layers facing as the layer of `from_` and `to`
     /// fold by `angle` degrees (+ valley), the others by `-angle`. The creases ramp over
-    /// `duration` seconds from now and get the next fold ids. Returns the creases cut, as
-    /// `[((x0, y0), (x1, y1), angle), ...]` on the flat sheet. No time passes.
-    #[pyo3(signature = (from_, to, angle, duration=1.0, *, ramp="linear", tan=false))]
+    /// `duration` seconds from now and get the next fold ids; `layers` folds only that many,
+    /// from the layer of `from_` and `to` (an outer one) into the stack. Returns the creases
+    /// cut, as `[((x0, y0), (x1, y1), angle), ...]` on the flat sheet. No time passes.
+    #[pyo3(signature = (from_, to, angle, duration=1.0, *, layers=None, ramp="linear", tan=false))]
     #[allow(clippy::too_many_arguments)]
     fn fold_through(
         &mut self,
@@ -647,6 +648,7 @@ impl Sheet {
         to: &Bound<'_, PyAny>,
         angle: f64,
         duration: f64,
+        layers: Option<usize>,
         ramp: &str,
         tan: bool,
     ) -> PyResult<Vec<CutCrease>> {
@@ -655,6 +657,7 @@ impl Sheet {
             from: self.resolve(&extract_point(from_, "from_")?)?,
             to: self.resolve(&extract_point(to, "to")?)?,
             angle_deg: angle,
+            layers,
         };
         let sim = &mut self.sim;
         let lines = py

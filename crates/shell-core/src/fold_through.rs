@@ -31,6 +31,9 @@ pub struct LayerFold {
     /// Fold angle in degrees for layers facing as the layer of `from` and `to` does
     /// (+ valley, − mountain, |angle| ≤ 180); layers facing the other way get its negative.
     pub angle_deg: f64,
+    /// Fold only this many layers: the layer of `from` and `to` and those next under it
+    /// (it must be an outer layer of the stack there). `None`: every layer.
+    pub layers: Option<usize>,
 }
 
 /// Where the cutting plane meets a face's boundary: at a vertex on the plane, or inside an
@@ -82,21 +85,78 @@ impl Simulation {
         }
         let uv_of = |p: CutPoint| self.material_point(p, &plane);
         let tolerance = 0.02 * self.mean_edge_length();
+        let mut runs: Vec<Run> = chains(&pieces)
+            .iter()
+            .flat_map(|chain| split_by_facing(chain, &pieces))
+            .collect();
+        if let Some(n) = fold.layers {
+            runs = self.outer_layers(runs, n, &plane)?;
+        }
         let mut lines = Vec::new();
-        for chain in chains(&pieces) {
-            for run in split_by_facing(&chain, &pieces) {
-                let points: Vec<[f64; 2]> = run.points.iter().map(|&p| uv_of(p)).collect();
-                let angle_deg = fold.angle_deg * f64::from(run.facing);
-                for [from, to] in straight_runs(&points, tolerance) {
-                    lines.push(CreaseLine {
-                        from,
-                        to,
-                        angle_deg,
-                    });
-                }
+        for run in runs {
+            let points: Vec<[f64; 2]> = run.points.iter().map(|&p| uv_of(p)).collect();
+            let angle_deg = fold.angle_deg * f64::from(run.facing);
+            for [from, to] in straight_runs(&points, tolerance) {
+                lines.push(CreaseLine {
+                    from,
+                    to,
+                    angle_deg,
+                });
             }
         }
         Ok(lines)
+    }
+
+    /// The `n` runs of the cut nearest the layer the fold was given on, counted from it into
+    /// the stack: each run's height is the median, over its cut points, of their distance
+    /// along the reference normal from the fold line; the reference layer is at height 0 and
+    /// must have the others on one side only.
+    fn outer_layers(&self, runs: Vec<Run>, n: usize, plane: &Plane) -> Result<Vec<Run>, SimError> {
+        if n == 0 {
+            return Err(SimError::Invalid(
+                "fold-through layers must be at least 1".into(),
+            ));
+        }
+        let half_t = 0.5 * self.model().material().thickness();
+        let mut by_height: Vec<(f64, Run)> = runs
+            .into_iter()
+            .map(|r| {
+                let mut h: Vec<f64> = r
+                    .points
+                    .iter()
+                    .map(|&p| {
+                        plane
+                            .reference
+                            .dot(&(self.cut_position(p, plane) - plane.point))
+                    })
+                    .collect();
+                h.sort_by(f64::total_cmp);
+                (h[h.len() / 2], r)
+            })
+            .collect();
+        let above = by_height.iter().filter(|(h, _)| *h > half_t).count();
+        let below = by_height.iter().filter(|(h, _)| *h < -half_t).count();
+        if above > 0 && below > 0 {
+            return Err(SimError::Invalid(format!(
+                "the fold line lies on an inner layer ({above} layers cut on its front side, \
+                 {below} behind): to fold only some layers, give it on an outer one"
+            )));
+        }
+        by_height.sort_by(|a, b| a.0.abs().total_cmp(&b.0.abs()));
+        Ok(by_height.into_iter().take(n).map(|(_, r)| r).collect())
+    }
+
+    /// The current position of a cut point.
+    fn cut_position(&self, p: CutPoint, plane: &Plane) -> Vec3 {
+        let x = &self.state().x;
+        match p {
+            CutPoint::Vertex(v) => x[v],
+            CutPoint::Edge(a, b) => {
+                let sa = plane.normal.dot(&(x[a] - plane.point));
+                let sb = plane.normal.dot(&(x[b] - plane.point));
+                x[a] + (x[b] - x[a]) * (sa / (sa - sb))
+            }
+        }
     }
 
     /// Cuts the creases of `fold` through every layer its plane meets and ramps them over

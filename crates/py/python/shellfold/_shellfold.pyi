@@ -147,6 +147,7 @@ class Sheet:
         angle: float,
         duration: float = 1.0,
         *,
+        layers: Optional[int] = None,
         ramp: str = "linear",
         tan: bool = False,
     ) -> List[Tuple[Tuple[float, float], Tuple[float, float], float]]: ...

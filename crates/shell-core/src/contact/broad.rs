@@ -175,7 +175,7 @@ impl BroadPhase {
 }
 
 /// One candidate pair, by primitive index.
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+#[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Pair {
     /// Vertex against face.
     PointTriangle {

@@ -60,6 +60,9 @@ pub struct ContactSet {
     faces: Vec<[usize; 3]>,
     edges: Vec<[usize; 2]>,
     rest: Vec<Vec3>,
+    /// Pairs left out because a cut brought them within the thickness
+    /// ([`ContactSet::exempt_close_pairs`]).
+    exempt: BTreeSet<Pair>,
     broad: BroadPhase,
     /// Pairs whose primitives come within reach for some positions inside `cover` (a box per
     /// vertex): every motion inside it takes its candidates from these, without a tree query.
@@ -104,6 +107,7 @@ impl ContactSet {
             faces,
             edges: edges.into_iter().collect(),
             rest: model.rest_positions().to_vec(),
+            exempt: BTreeSet::new(),
             broad: BroadPhase::new(),
             cached: Candidates::default(),
             cover: None,
@@ -186,11 +190,13 @@ impl ContactSet {
         if !self.cover.as_ref().is_some_and(|c| c.contains(x0, x1)) {
             let cover = Cover::around(x0, x1, reach);
             let (faces, edges, rest) = (&self.faces, &self.edges, &self.rest);
+            let exempt = &self.exempt;
             self.cached =
                 self.broad
                     .candidates_within(faces, edges, &cover.lo, &cover.hi, reach, |pair| {
                         let v = pair_vertices(faces, edges, pair);
                         shape_of(pair).distance(&v.map(|i| rest[i])) >= reach
+                            && !exempt.contains(&pair)
                     });
             self.cover = Some(cover);
             self.tree_queries += 1;
@@ -220,6 +226,30 @@ impl ContactSet {
                 .collect(),
         };
         self.times.broad += t0.elapsed().as_secs_f64();
+    }
+
+    /// Leaves out, for as long as this set lives (one topology), every pair closer than the
+    /// thickness at `x`; returns how many. For the first state after a cut only: the state
+    /// before it was free of such pairs, and the cut moved nothing, so these are pairs of
+    /// new vertices and faces beside a sharp crease folded towards 180°, whose two sides are
+    /// closer than `t` within about `t / δ` of it (δ = 180° − its angle); there the hinge,
+    /// not contact, holds them apart. An edge through a face is still found by
+    /// [`ContactSet::intersection`].
+    pub fn exempt_close_pairs(&mut self, x: &[Vec3]) -> usize {
+        self.update(x, x);
+        let t = self.barrier.thickness;
+        let close: Vec<Pair> = self
+            .pairs()
+            .filter(|&p| pair_distance(p, &self.pair_vertices(p).map(|i| x[i])) <= t)
+            .collect();
+        let n = close.len();
+        if n > 0 {
+            self.exempt.extend(close);
+            // The cover's pairs were filtered without them.
+            self.cover = None;
+            self.update(x, x);
+        }
+        n
     }
 
     fn pairs(&self) -> impl Iterator<Item = Pair> + '_ {

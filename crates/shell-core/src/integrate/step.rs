@@ -106,6 +106,8 @@ pub struct Workspace {
     masses: Vec<f64>,
     substep: Option<f64>,
     contact: Option<ContactSet>,
+    /// The contact set was made anew for a changed mesh (surgery) and has not stepped yet.
+    contact_after_cut: bool,
     /// Vertex pairs the pattern has room for beyond the model's elements (contact).
     couplings: Vec<(usize, usize)>,
     /// Energy supplied to the sheet since the first sub-step.
@@ -148,7 +150,9 @@ impl Workspace {
         match (&params.contact, &self.contact) {
             (None, _) => self.contact = None,
             (Some(c), Some(set)) if set.matches(model) && set.params() == c => {}
-            (Some(c), _) => {
+            (Some(c), old) => {
+                // A set for another mesh, with the same parameters: the mesh was cut.
+                self.contact_after_cut = old.as_ref().is_some_and(|o| o.params() == c);
                 self.contact = Some(ContactSet::new(model, c).map_err(StepError::Invalid)?);
             }
         }
@@ -333,6 +337,9 @@ pub fn step_with(
         // A state the last step ended in was kept free of crossings by the collision
         // checks; any other (the first, one set from outside, one after surgery) is checked.
         if !c.is_verified(&state.x) {
+            if std::mem::take(&mut ws.contact_after_cut) {
+                c.exempt_close_pairs(&state.x);
+            }
             c.update(&state.x, &state.x);
             if let Some(intersection) = c.intersection(&state.x) {
                 return Err(StepError::Intersects {

@@ -127,6 +127,7 @@ pub fn begin_step(script: &Script, k: usize, sim: &mut Simulation) -> Result<Ste
                 from: resolve(&f.from, w, h).map_err(SimError::Invalid)?,
                 to: resolve(&f.to, w, h).map_err(SimError::Invalid)?,
                 angle_deg: f.angle,
+                layers: f.layers,
             };
             sim.fold_through(&fold, f.duration, f.ramp, param_of(f.tan))?;
             StepRun {

@@ -296,6 +296,10 @@ pub struct FoldThroughStep {
     /// Fold angle (degrees, + valley, − mountain) of the creases in layers facing as the
     /// layer of `from` and `to`; the others fold the other way.
     pub angle: f64,
+    /// Fold only this many layers, from the layer of `from` and `to` (an outer one) into
+    /// the stack. Default: all.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layers: Option<usize>,
     /// Seconds over which the rest angles ramp. Default 1.
     #[serde(default = "default_duration")]
     pub duration: f64,

@@ -30,11 +30,16 @@ fn kami() -> Material {
 /// The strip with its middle crease cut and ramped to 180° over 1 s; the bottom layer's
 /// stretch between u = 0.06 and 0.09 pinned.
 fn strip() -> Simulation {
+    strip_pinned(0.0)
+}
+
+/// The same with the pinned stretch only above v = `v_min`.
+fn strip_pinned(v_min: f64) -> Simulation {
     let mesh = Mesh::rectangle(LENGTH, WIDTH, Resolution::EdgeLength(0.005)).unwrap();
     let mut p = SolverParams::new(Integrator::BackwardEuler);
     p.contact = Some(ContactParams::default());
     let mut sim = Simulation::new(mesh, kami(), ModelOptions::default(), p).unwrap();
-    sim.pin_where(|q| q[0] > 0.06 && q[0] < 0.09);
+    sim.pin_where(|q| q[0] > 0.06 && q[0] < 0.09 && q[1] >= v_min);
     sim.fold(
         &[CreaseLine {
             from: [0.1, 0.0],
@@ -49,11 +54,13 @@ fn strip() -> Simulation {
     sim
 }
 
-/// Steps `seconds`, checking every step for crossing faces and for pairs closer than 0.9 t.
+/// Steps `seconds`, checking every step for crossing faces and for pairs closer than 0.9 t
+/// (leaving out those already closer than t at the start: a cut beside a folded crease).
 fn run(sim: &mut Simulation, seconds: f64) {
     let t = kami().thickness();
     let reach = t * (1.0 + ContactParams::default().barrier_fraction);
-    let ps = PairSet::new(sim.model().faces(), sim.model().rest_positions(), reach);
+    let mut ps = PairSet::new(sim.model().faces(), sim.model().rest_positions(), reach);
+    ps.exclude_within(&sim.state().x, t);
     for _ in 0..(seconds / DT).round() as usize {
         sim.step(DT)
             .unwrap_or_else(|e| panic!("t = {:.2} s: {e}", sim.state().t));
@@ -99,6 +106,7 @@ fn a_strip_folded_in_half_folds_again_through_both_layers() {
         from: [0.15, 0.0],
         to: [0.15, WIDTH],
         angle_deg: 180.0,
+        layers: None,
     };
     let cut = sim.layer_creases(&fold).unwrap();
     let mut lines = cut.clone();
@@ -192,6 +200,110 @@ fn a_strip_folded_in_half_folds_again_through_both_layers() {
     assert!(least[1] > 140.0, "{least:?}");
 }
 
+/// With `layers = Some(1)` only the top layer is cut; given on the bottom layer (an outer
+/// one too, facing up), only the bottom one; `Some(2)` both.
+#[test]
+fn a_fold_through_some_layers_cuts_only_those() {
+    let mut sim = strip();
+    run(&mut sim, 1.5);
+    let cut = |from: [f64; 2], to: [f64; 2], layers| {
+        sim.layer_creases(&LayerFold {
+            from,
+            to,
+            angle_deg: 120.0,
+            layers,
+        })
+        .unwrap()
+    };
+    let top = cut([0.15, 0.0], [0.15, WIDTH], Some(1));
+    assert_eq!(top.len(), 1, "{top:?}");
+    assert!(
+        (top[0].from[0] - 0.15).abs() < 1e-9 && top[0].angle_deg == 120.0,
+        "{top:?}"
+    );
+    let bottom = cut([0.05, 0.0], [0.05, WIDTH], Some(1));
+    assert_eq!(bottom.len(), 1, "{bottom:?}");
+    assert!(
+        (bottom[0].from[0] - 0.05).abs() < 1e-9 && bottom[0].angle_deg == 120.0,
+        "{bottom:?}"
+    );
+    let both = cut([0.15, 0.0], [0.15, WIDTH], Some(2));
+    assert_eq!(both.len(), 2, "{both:?}");
+    let zero = sim.layer_creases(&LayerFold {
+        from: [0.15, 0.0],
+        to: [0.15, WIDTH],
+        angle_deg: 90.0,
+        layers: Some(0),
+    });
+    assert!(matches!(zero, Err(SimError::Invalid(_))), "{zero:?}");
+}
+
+/// A fold across the folded edge (along the strip, v = 0.015, both layers): one straight
+/// line on the flat sheet, in two creases of opposite signs meeting on the middle crease.
+/// Cutting it puts vertices right beside the middle crease, where its two sides are closer
+/// than the thickness; those pairs are left out (`ContactSet::exempt_close_pairs`), so the
+/// state after the cut is accepted and the fold runs, to 90° here.
+#[test]
+fn a_fold_across_the_folded_edge_cuts_both_layers_and_runs() {
+    // Pinned above the new crease only (v ≥ 0.025), so the part below can turn.
+    let mut sim = strip_pinned(0.025);
+    run(&mut sim, 1.5);
+    let fold = LayerFold {
+        from: [0.02, 0.015],
+        to: [0.08, 0.015],
+        angle_deg: 90.0,
+        layers: None,
+    };
+    let mut cut = sim.layer_creases(&fold).unwrap();
+    cut.sort_by(|a, b| a.from[0].min(a.to[0]).total_cmp(&b.from[0].min(b.to[0])));
+    assert_eq!(cut.len(), 2, "{cut:?}");
+    let ends = |c: &CreaseLine| {
+        let (a, b) = if c.from[0] < c.to[0] {
+            (c.from, c.to)
+        } else {
+            (c.to, c.from)
+        };
+        [a, b]
+    };
+    let [a0, a1] = ends(&cut[0]);
+    let [b0, b1] = ends(&cut[1]);
+    for p in [a0, a1, b0, b1] {
+        assert!((p[1] - 0.015).abs() < 2e-4, "{cut:?}");
+    }
+    assert!(
+        a0[0].abs() < 1e-9 && (b1[0] - LENGTH).abs() < 1e-9,
+        "{cut:?}"
+    );
+    // The two meet on the middle crease.
+    assert!(
+        (a1[0] - 0.1).abs() < 1e-6 && (b0[0] - 0.1).abs() < 1e-6,
+        "{cut:?}"
+    );
+    assert_eq!((cut[0].angle_deg, cut[1].angle_deg), (90.0, -90.0));
+    let ids = sim
+        .fold_through(&fold, 1.0, Ramp::Linear, AngleParam::Theta)
+        .unwrap();
+    run(&mut sim, 1.5);
+    let angles = sim.model().angles(&sim.state().x);
+    let (mut least, mut most) = ([f64::INFINITY; 2], [0.0f64; 2]);
+    for (i, h) in sim.model().hinges().iter().enumerate() {
+        if let Some(k) = h
+            .kind
+            .crease()
+            .and_then(|c| ids.iter().position(|&f| f == c.fold))
+        {
+            let a = angles[i].to_degrees().abs();
+            least[k] = least[k].min(a);
+            most[k] = most[k].max(a);
+        }
+    }
+    eprintln!("fold across the folded edge: new creases {least:.1?} to {most:.1?}°");
+    // Measured 61–96° after 0.5 s of settling: some hinges of the new creases lag.
+    for k in 0..2 {
+        assert!(least[k] > 45.0 && most[k] < 110.0, "{least:?} {most:?}");
+    }
+}
+
 #[test]
 fn fold_lines_off_the_sheet_or_without_length_are_errors() {
     let sim = strip();
@@ -199,6 +311,7 @@ fn fold_lines_off_the_sheet_or_without_length_are_errors() {
         from: [0.15, 0.0],
         to: [0.25, WIDTH],
         angle_deg: 90.0,
+        layers: None,
     });
     match off {
         Err(SimError::Invalid(m)) => assert!(m.contains("(0.25, 0.04) is not on the sheet"), "{m}"),
@@ -208,6 +321,7 @@ fn fold_lines_off_the_sheet_or_without_length_are_errors() {
         from: [0.15, 0.01],
         to: [0.15, 0.01],
         angle_deg: 90.0,
+        layers: None,
     });
     match same {
         Err(SimError::Invalid(m)) => assert!(m.contains("same place"), "{m}"),
@@ -217,6 +331,7 @@ fn fold_lines_off_the_sheet_or_without_length_are_errors() {
         from: [0.15, 0.0],
         to: [0.15, WIDTH],
         angle_deg: 181.0,
+        layers: None,
     });
     assert!(matches!(steep, Err(SimError::Invalid(_))), "{steep:?}");
 }

@@ -346,6 +346,23 @@ impl PairSet {
         }
     }
 
+    /// Leaves out every pair closer than `d` at `x` as well: the pairs a cut brings within
+    /// the thickness beside a folded crease, which `shell_core::contact` leaves out
+    /// (`ContactSet::exempt_close_pairs`).
+    pub(crate) fn exclude_within(&mut self, x: &[Vec3], d: f64) {
+        let (mut pt, mut ee) = (Vec::new(), Vec::new());
+        self.for_each_pair(x, d, |pair, dist| {
+            if dist <= d {
+                match pair {
+                    PairRef::PointTriangle(v, f) => pt.push((v, f)),
+                    PairRef::EdgeEdge(a, b) => ee.push((a, b)),
+                }
+            }
+        });
+        self.excluded_pt.extend(pt);
+        self.excluded_ee.extend(ee);
+    }
+
     pub(crate) fn excluded(&self, pair: PairRef) -> bool {
         match pair {
             PairRef::PointTriangle(v, f) => self.excluded_pt.contains(&(v, f)),
