@@ -46,7 +46,7 @@ pub fn polygon_area(pts: &[P2]) -> f64 {
 }
 
 /// Distance from `p` to the segment `a`–`b`, and the parameter of the closest point.
-pub(crate) fn point_segment(p: P2, a: P2, b: P2) -> (f64, f64) {
+pub fn point_segment(p: P2, a: P2, b: P2) -> (f64, f64) {
     let ab = sub(b, a);
     let l2 = dot(ab, ab);
     let t = if l2 > 0.0 {

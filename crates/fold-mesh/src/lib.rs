@@ -39,7 +39,7 @@ mod validate;
 
 pub(crate) use error::check_finite;
 pub use error::MeshError;
-pub use geom::{orient, polygon_area, P2};
+pub use geom::{orient, point_segment, polygon_area, P2};
 pub use handles::{EdgeId, FaceId, FoldId, HalfedgeId, VertexId};
 pub use hinge::Hinge;
 pub use kind::{Assignment, Crease, EdgeKind};

@@ -386,18 +386,6 @@ fn split_by_facing(chain: &[(CutPoint, usize)], pieces: &[Piece]) -> Vec<Run> {
     runs
 }
 
-/// Distance from `p` to the segment `a`–`b`.
-fn point_segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let len2 = d[0] * d[0] + d[1] * d[1];
-    let t = if len2 > 0.0 {
-        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p[0] - a[0] - t * d[0]).hypot(p[1] - a[1] - t * d[1])
-}
-
 /// The straight pieces of a polyline (Douglas–Peucker: a piece is split at its farthest
 /// point while that lies more than `tolerance` off it); pieces shorter than `tolerance` are
 /// dropped.
@@ -405,7 +393,7 @@ fn straight_runs(points: &[[f64; 2]], tolerance: f64) -> Vec<[[f64; 2]; 2]> {
     fn split(points: &[[f64; 2]], tolerance: f64, out: &mut Vec<usize>, lo: usize, hi: usize) {
         let (a, b) = (points[lo], points[hi]);
         let far = (lo + 1..hi)
-            .map(|k| (k, point_segment_distance(points[k], a, b)))
+            .map(|k| (k, fold_mesh::point_segment(points[k], a, b).0))
             .max_by(|x, y| x.1.total_cmp(&y.1));
         if let Some((k, d)) = far {
             if d > tolerance {

@@ -61,19 +61,6 @@ fn lerp<const N: usize>(a: [f64; N], b: [f64; N], t: f64) -> [f64; N] {
     std::array::from_fn(|k| a[k] + t * (b[k] - a[k]))
 }
 
-/// Distance from `p` to segment `ab` in the image, and the parameter of the closest point.
-fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64) {
-    let d = [b[0] - a[0], b[1] - a[1]];
-    let len2 = d[0] * d[0] + d[1] * d[1];
-    let t = if len2 > 0.0 {
-        (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    let q = lerp(a, b, t);
-    ((p[0] - q[0]).hypot(p[1] - q[1]), t)
-}
-
 impl Picker {
     /// A picker on these arrays (`uv` one per position). `None` when they make no pickable
     /// mesh (no triangles, an index out of range).
@@ -130,7 +117,7 @@ impl Picker {
             .filter_map(|i| {
                 let j = (i + 1) % 3;
                 let (pa, pb) = (drawn[i]?, drawn[j]?);
-                let (d, t) = segment_distance(cursor, pa, pb);
+                let (d, t) = fold_mesh::point_segment(cursor, pa, pb);
                 (d <= EDGE_PIXELS && t > 0.0 && t < 1.0).then_some((i, j, t, d))
             })
             .min_by(|a, b| a.3.total_cmp(&b.3));

@@ -385,17 +385,7 @@ fn set_pinned(sim: &mut Simulation, sel: impl Fn([f64; 2]) -> bool, on: bool) ->
 pub fn pin_segment(sim: &mut Simulation, a: [f64; 2], b: [f64; 2], scale: f64, on: bool) -> usize {
     // Within a small fraction of the local mesh size of the segment.
     let band = 1e-6 * scale;
-    let sel = move |u: [f64; 2]| {
-        let d = [b[0] - a[0], b[1] - a[1]];
-        let l2 = d[0] * d[0] + d[1] * d[1];
-        let t = if l2 > 0.0 {
-            (((u[0] - a[0]) * d[0] + (u[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let c = [a[0] + t * d[0], a[1] + t * d[1]];
-        ((u[0] - c[0]).powi(2) + (u[1] - c[1]).powi(2)).sqrt() <= band
-    };
+    let sel = move |u: [f64; 2]| fold_mesh::point_segment(u, a, b).0 <= band;
     set_pinned(sim, sel, on)
 }
 
