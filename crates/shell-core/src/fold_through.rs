@@ -3,8 +3,10 @@
 //!
 //! The fold is a line on the folded model through two material points `from` and `to` (where
 //! they are now), and its cutting plane holds that line and the normal of the layer they
-//! lie on (taken at their material midpoint): the plane cuts straight down through a stack
-//! of layers. Every face the plane crosses contributes the segment where it cuts the face,
+//! lie on (taken at their material midpoint, or at `from` where that is off the sheet): the
+//! plane cuts straight down through a stack of layers. An edge lying in the plane is part of
+//! the cut only where the paper crosses the plane there (its two faces on opposite sides),
+//! not at a folded ridge or along the outline. Every face the plane crosses contributes the segment where it cuts the face,
 //! mapped back to material coordinates by linear interpolation along the face's edges, so
 //! the pieces of neighbouring faces meet exactly (they share the point on their common
 //! edge). The pieces are chained, and a chain is split where the paper's orientation
@@ -17,7 +19,7 @@
 //! `angle`, the others by `−angle`: a valley on the top layer is a mountain on a layer
 //! lying face down under it.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 
 use crate::{CreaseLine, SimError, Simulation, Vec3};
 
@@ -107,10 +109,11 @@ impl Simulation {
         Ok(lines)
     }
 
-    /// The `n` runs of the cut nearest the layer the fold was given on, counted from it into
-    /// the stack: each run's height is the median, over its cut points, of their distance
-    /// along the reference normal from the fold line; the reference layer is at height 0 and
-    /// must have the others on one side only.
+    /// The runs of the cut in the `n` layers nearest the layer the fold was given on,
+    /// counted from it into the stack: each run's height is the median, over its cut points,
+    /// of their distance along the reference normal from the fold line, and runs within half
+    /// a thickness of each other in height are one layer; the reference layer is at height
+    /// 0 and must have the others on one side only.
     fn outer_layers(&self, runs: Vec<Run>, n: usize, plane: &Plane) -> Result<Vec<Run>, SimError> {
         if n == 0 {
             return Err(SimError::Invalid(
@@ -143,7 +146,23 @@ impl Simulation {
             )));
         }
         by_height.sort_by(|a, b| a.0.abs().total_cmp(&b.0.abs()));
-        Ok(by_height.into_iter().take(n).map(|(_, r)| r).collect())
+        // Runs at heights within half a thickness of the last one belong to its layer
+        // (pieces of one layer side by side, or split where it turns); layers lie at least
+        // a thickness apart.
+        let mut layer = 0;
+        let mut last = by_height.first().map_or(0.0, |(h, _)| h.abs());
+        let mut keep = Vec::new();
+        for (h, r) in by_height {
+            if h.abs() - last > half_t {
+                layer += 1;
+            }
+            last = h.abs();
+            if layer >= n {
+                break;
+            }
+            keep.push(r);
+        }
+        Ok(keep)
     }
 
     /// The current position of a cut point.
@@ -210,13 +229,15 @@ impl Simulation {
     }
 
     fn fold_plane(&self, fold: &LayerFold) -> Result<Plane, SimError> {
-        let (a, _) = self.placed(fold.from, "start")?;
+        let (a, n_from) = self.placed(fold.from, "start")?;
         let (b, _) = self.placed(fold.to, "end")?;
         let mid = [
             0.5 * (fold.from[0] + fold.to[0]),
             0.5 * (fold.from[1] + fold.to[1]),
         ];
-        let (_, n) = self.placed(mid, "midpoint")?;
+        // The layer's normal away from the ends, which often lie on an edge or a crease; at
+        // `from` where the midpoint is off the sheet (a sheet that is not convex).
+        let n = self.placed(mid, "midpoint").map_or(n_from, |(_, n)| n);
         let along = b - a;
         let scale = self.mean_edge_length();
         if along.norm() < 1e-3 * scale {
@@ -268,7 +289,10 @@ impl Simulation {
             }
         };
         let mut pieces = Vec::new();
-        let mut seen = std::collections::HashSet::new();
+        // Edges lying in the plane, with the facing and the far vertex's side of each face
+        // holding them: the paper crosses the plane there only if those faces lie on
+        // opposite sides (not at a folded ridge, nor along the outline).
+        let mut in_plane: BTreeMap<[CutPoint; 2], Vec<(i8, f64)>> = BTreeMap::new();
         for f in self.model().faces() {
             let s = f.map(side);
             let mut ends = Vec::new();
@@ -284,18 +308,26 @@ impl Simulation {
                 continue;
             }
             ends.sort();
-            if !seen.insert((ends[0], ends[1])) {
-                continue;
-            }
             let n = (x[f[1]] - x[f[0]]).cross(&(x[f[2]] - x[f[0]]));
-            pieces.push(Piece {
-                ends: [ends[0], ends[1]],
-                facing: if n.dot(&plane.reference) >= 0.0 {
-                    1
-                } else {
-                    -1
-                },
-            });
+            let facing = if n.dot(&plane.reference) >= 0.0 {
+                1
+            } else {
+                -1
+            };
+            let ends = [ends[0], ends[1]];
+            if let [CutPoint::Vertex(_), CutPoint::Vertex(_)] = ends {
+                let far = s.iter().copied().find(|&v| v != 0.0).unwrap_or(0.0);
+                in_plane.entry(ends).or_default().push((facing, far));
+            } else {
+                pieces.push(Piece { ends, facing });
+            }
+        }
+        for (ends, faces) in in_plane {
+            if let [(fa, sa), (fb, sb)] = faces[..] {
+                if sa * sb < 0.0 && fa == fb {
+                    pieces.push(Piece { ends, facing: fa });
+                }
+            }
         }
         pieces
     }

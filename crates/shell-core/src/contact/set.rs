@@ -149,6 +149,11 @@ impl ContactSet {
         &self.barrier
     }
 
+    /// The number of vertices of the mesh this set was made for.
+    pub fn n_vertices(&self) -> usize {
+        self.rest.len()
+    }
+
     /// True when this set was built for `model`'s faces.
     pub fn matches(&self, model: &ShellModel) -> bool {
         self.faces == model.faces() && self.rest.len() == model.n_vertices()
@@ -229,18 +234,22 @@ impl ContactSet {
     }
 
     /// Leaves out, for as long as this set lives (one topology), every pair closer than the
-    /// thickness at `x`; returns how many. For the first state after a cut only: the state
-    /// before it was free of such pairs, and the cut moved nothing, so these are pairs of
-    /// new vertices and faces beside a sharp crease folded towards 180°, whose two sides are
-    /// closer than `t` within about `t / δ` of it (δ = 180° − its angle); there the hinge,
-    /// not contact, holds them apart. An edge through a face is still found by
-    /// [`ContactSet::intersection`].
-    pub fn exempt_close_pairs(&mut self, x: &[Vec3]) -> usize {
+    /// thickness at `x` that has a vertex numbered `first_new` or higher; returns how many.
+    /// For the first state after a cut only, with `first_new` the vertex count before it:
+    /// the state before was free of such pairs and the cut carried the shape over, so these
+    /// are pairs of the cut's new vertices beside a sharp crease folded towards 180°, whose
+    /// two sides are closer than `t` within about `t / δ` of it (δ = 180° − its angle);
+    /// there the hinge, not contact, holds them apart. Pairs of old vertices only, and an
+    /// edge through a face, are still found by [`ContactSet::intersection`].
+    pub fn exempt_close_pairs(&mut self, x: &[Vec3], first_new: usize) -> usize {
         self.update(x, x);
         let t = self.barrier.thickness;
         let close: Vec<Pair> = self
             .pairs()
-            .filter(|&p| pair_distance(p, &self.pair_vertices(p).map(|i| x[i])) <= t)
+            .filter(|&p| {
+                let v = self.pair_vertices(p);
+                v.iter().any(|&i| i >= first_new) && pair_distance(p, &v.map(|i| x[i])) <= t
+            })
             .collect();
         let n = close.len();
         if n > 0 {

@@ -106,8 +106,9 @@ pub struct Workspace {
     masses: Vec<f64>,
     substep: Option<f64>,
     contact: Option<ContactSet>,
-    /// The contact set was made anew for a changed mesh (surgery) and has not stepped yet.
-    contact_after_cut: bool,
+    /// The contact set was made anew for a cut mesh in this step's preparation: the vertex
+    /// count before the cut (new vertices are numbered from it).
+    contact_cut_from: Option<usize>,
     /// Vertex pairs the pattern has room for beyond the model's elements (contact).
     couplings: Vec<(usize, usize)>,
     /// Energy supplied to the sheet since the first sub-step.
@@ -147,13 +148,19 @@ impl Workspace {
         if !same_model {
             self.couplings.clear();
         }
+        self.contact_cut_from = None;
         match (&params.contact, &self.contact) {
             (None, _) => self.contact = None,
             (Some(c), Some(set)) if set.matches(model) && set.params() == c => {}
             (Some(c), old) => {
-                // A set for another mesh, with the same parameters: the mesh was cut.
-                self.contact_after_cut = old.as_ref().is_some_and(|o| o.params() == c);
+                // A set for a mesh with fewer vertices, with the same parameters: the mesh
+                // was cut.
+                let cut_from = old
+                    .as_ref()
+                    .filter(|o| o.params() == c && o.n_vertices() < n)
+                    .map(ContactSet::n_vertices);
                 self.contact = Some(ContactSet::new(model, c).map_err(StepError::Invalid)?);
+                self.contact_cut_from = cut_from;
             }
         }
         if !(same_model && pinned == self.pinned) {
@@ -337,8 +344,8 @@ pub fn step_with(
         // A state the last step ended in was kept free of crossings by the collision
         // checks; any other (the first, one set from outside, one after surgery) is checked.
         if !c.is_verified(&state.x) {
-            if std::mem::take(&mut ws.contact_after_cut) {
-                c.exempt_close_pairs(&state.x);
+            if let Some(first_new) = ws.contact_cut_from.take() {
+                c.exempt_close_pairs(&state.x, first_new);
             }
             c.update(&state.x, &state.x);
             if let Some(intersection) = c.intersection(&state.x) {

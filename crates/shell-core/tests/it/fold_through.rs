@@ -304,6 +304,24 @@ fn a_fold_across_the_folded_edge_cuts_both_layers_and_runs() {
     }
 }
 
+/// A fold line along the folded edge itself: both layers lie on one side of its plane, so
+/// it meets no layer (it must not become a crease along the ridge).
+#[test]
+fn a_fold_line_along_the_folded_edge_meets_no_layer() {
+    let mut sim = strip();
+    run(&mut sim, 1.5);
+    let along = sim.layer_creases(&LayerFold {
+        from: [0.1, 0.0],
+        to: [0.1, WIDTH],
+        angle_deg: 90.0,
+        layers: None,
+    });
+    match along {
+        Err(SimError::Invalid(m)) => assert!(m.contains("meets no layer of the paper"), "{m}"),
+        other => panic!("{other:?}"),
+    }
+}
+
 #[test]
 fn fold_lines_off_the_sheet_or_without_length_are_errors() {
     let sim = strip();
