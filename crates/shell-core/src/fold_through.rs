@@ -170,11 +170,7 @@ impl Simulation {
         let x = &self.state().x;
         match p {
             CutPoint::Vertex(v) => x[v],
-            CutPoint::Edge(a, b) => {
-                let sa = plane.normal.dot(&(x[a] - plane.point));
-                let sb = plane.normal.dot(&(x[b] - plane.point));
-                x[a] + (x[b] - x[a]) * (sa / (sa - sb))
-            }
+            CutPoint::Edge(a, b) => x[a] + (x[b] - x[a]) * self.edge_parameter(a, b, plane),
         }
     }
 
@@ -338,16 +334,21 @@ impl Simulation {
         match p {
             CutPoint::Vertex(v) => uv[v],
             CutPoint::Edge(a, b) => {
-                let x = &self.state().x;
-                let sa = plane.normal.dot(&(x[a] - plane.point));
-                let sb = plane.normal.dot(&(x[b] - plane.point));
-                let t = sa / (sa - sb);
+                let t = self.edge_parameter(a, b, plane);
                 [
                     uv[a][0] + t * (uv[b][0] - uv[a][0]),
                     uv[a][1] + t * (uv[b][1] - uv[a][1]),
                 ]
             }
         }
+    }
+
+    /// Where along the edge `a`–`b` (which crosses it) the plane cuts it, from 0 at `a`.
+    fn edge_parameter(&self, a: usize, b: usize, plane: &Plane) -> f64 {
+        let x = &self.state().x;
+        let sa = plane.normal.dot(&(x[a] - plane.point));
+        let sb = plane.normal.dot(&(x[b] - plane.point));
+        sa / (sa - sb)
     }
 }
 
