@@ -55,12 +55,14 @@ struct Piece {
 }
 
 /// The plane of a fold: through `point`, normal `normal` (unit); `reference` is the front
-/// normal of the layer the fold was given on, which the plane holds.
+/// normal of the layer the fold was given on, which the plane holds; `scale` the sheet's
+/// mean edge length, the length scale of the cut's tolerances.
 #[derive(Copy, Clone, Debug)]
 struct Plane {
     point: Vec3,
     normal: Vec3,
     reference: Vec3,
+    scale: f64,
 }
 
 impl Simulation {
@@ -86,7 +88,7 @@ impl Simulation {
             )));
         }
         let uv_of = |p: CutPoint| self.material_point(p, &plane);
-        let tolerance = 0.02 * self.mean_edge_length();
+        let tolerance = 0.02 * plane.scale;
         let mut runs: Vec<Run> = chains(&pieces)
             .iter()
             .flat_map(|chain| split_by_facing(chain, &pieces))
@@ -190,32 +192,48 @@ impl Simulation {
         self.fold(&lines, duration, ramp, param)
     }
 
-    /// The current position of material point `p` and the front normal of its face (of the
-    /// faces holding `p`, the one it lies deepest inside).
+    /// The current position of material point `p` and the front normal of a face holding
+    /// it ([`fold_mesh::Mesh::locate`], no snapping).
     fn placed(&self, p: [f64; 2], name: &str) -> Result<(Vec3, Vec3), SimError> {
-        let x = &self.state().x;
-        let uv = self.mesh().uvs();
-        let mut best: Option<(f64, [usize; 3], [f64; 3])> = None;
-        for f in self.model().faces() {
-            let [a, b, c] = f.map(|v| uv[v]);
-            let area = (b[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (b[1] - a[1]);
-            if area.abs() < 1e-300 {
-                continue;
-            }
-            let wb = ((p[0] - a[0]) * (c[1] - a[1]) - (c[0] - a[0]) * (p[1] - a[1])) / area;
-            let wc = ((b[0] - a[0]) * (p[1] - a[1]) - (p[0] - a[0]) * (b[1] - a[1])) / area;
-            let w = [1.0 - wb - wc, wb, wc];
-            let depth = w.iter().copied().fold(f64::INFINITY, f64::min);
-            if best.is_none_or(|(d, _, _)| depth > d) {
-                best = Some((depth, *f, w));
-            }
-        }
-        let Some((_, vs, w)) = best.filter(|(d, _, _)| *d >= -1e-9) else {
-            return Err(SimError::Invalid(format!(
+        use fold_mesh::Location;
+        let mesh = self.mesh();
+        let not_on = |_| {
+            SimError::Invalid(format!(
                 "fold line {name} ({}, {}) is not on the sheet",
                 p[0], p[1]
-            )));
+            ))
         };
+        let (face, w) = match mesh.locate(p, 0.0).map_err(not_on)? {
+            Location::Face(f, w) => (f, w),
+            Location::Edge(e, t) => {
+                let h = e.halfedge();
+                let f = mesh.face_of(h).or_else(|| mesh.face_of(h.twin()));
+                let f = f.expect("an edge has a face");
+                let [a, b] = mesh.edge_vertices(e);
+                let w = mesh.face_vertices(f).map(|v| {
+                    if v == a {
+                        1.0 - t
+                    } else if v == b {
+                        t
+                    } else {
+                        0.0
+                    }
+                });
+                (f, w)
+            }
+            Location::Vertex(v) => {
+                let f = mesh
+                    .outgoing(v)
+                    .find_map(|h| mesh.face_of(h))
+                    .expect("a vertex has a face");
+                (
+                    f,
+                    mesh.face_vertices(f).map(|u| f64::from(u8::from(u == v))),
+                )
+            }
+        };
+        let x = &self.state().x;
+        let vs = mesh.face_vertices(face).map(|v| v.idx());
         let at = vs
             .iter()
             .zip(w)
@@ -235,7 +253,7 @@ impl Simulation {
         // `from` where the midpoint is off the sheet (a sheet that is not convex).
         let n = self.placed(mid, "midpoint").map_or(n_from, |(_, n)| n);
         let along = b - a;
-        let scale = self.mean_edge_length();
+        let scale = crate::integrate::mean_rest_edge(self.model());
         if along.norm() < 1e-3 * scale {
             return Err(SimError::Invalid(format!(
                 "the fold line's points ({}, {}) and ({}, {}) lie at the same place of the \
@@ -253,29 +271,14 @@ impl Simulation {
             point: a,
             normal: normal.normalize(),
             reference: n,
+            scale,
         })
-    }
-
-    fn mean_edge_length(&self) -> f64 {
-        let mesh = self.mesh();
-        let uv = mesh.uvs();
-        let faces = self.model().faces();
-        let sum: f64 = faces
-            .iter()
-            .map(|f| {
-                let d = |i: usize, j: usize| {
-                    (uv[f[i]][0] - uv[f[j]][0]).hypot(uv[f[i]][1] - uv[f[j]][1])
-                };
-                d(0, 1) + d(1, 2) + d(2, 0)
-            })
-            .sum();
-        sum / (3 * faces.len().max(1)) as f64
     }
 
     /// Every face's piece of the cut by `plane`.
     fn cut_pieces(&self, plane: &Plane) -> Vec<Piece> {
         let x = &self.state().x;
-        let zero = 1e-9 * self.mean_edge_length();
+        let zero = 1e-9 * plane.scale;
         let side = |v: usize| {
             let s = plane.normal.dot(&(x[v] - plane.point));
             if s.abs() <= zero {

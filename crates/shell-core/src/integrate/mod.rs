@@ -6,6 +6,7 @@ mod explicit;
 mod newton;
 mod params;
 mod step;
+pub(crate) use step::mean_rest_edge;
 
 pub use newton::{NewtonFailure, NewtonReport, NoLimit, Objective, StepLimiter};
 pub use params::{Convergence, Damping, HessianChoice, Integrator, SolverParams};

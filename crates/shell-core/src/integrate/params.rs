@@ -157,11 +157,11 @@ pub enum HessianChoice {
     /// converges linearly where hinges stay far from their rest angle.
     Fixed(Hessian),
     /// Exact (the first iteration from a predicted start, inertial or the quasi-static
-    /// secant, without the membrane's stress term, [`Hessian::NoMembraneStress`]) until an iteration needs a diagonal shift (the
-    /// matrix was indefinite), then projected until a full step moves no vertex by more
-    /// than 10⁻³ mean edge lengths, then exact again: projected Hessians converge linearly
-    /// where hinges are far from their rest angles, and near a stable minimum the exact one
-    /// is positive definite. A backtrack alone keeps the exact Hessian: it means the step
+    /// secant, without the membrane's stress term, [`Hessian::NoMembraneStress`]) until an
+    /// iteration needs a diagonal shift (the matrix was indefinite), then projected until a
+    /// full step moves no vertex by more than 10⁻³ mean edge lengths, then exact again:
+    /// projected Hessians converge linearly where hinges are far from their rest angles,
+    /// and near a stable minimum the exact one is positive definite. A backtrack alone keeps the exact Hessian: it means the step
     /// went past the quadratic model's range, which the projected Hessian does not widen
     /// (measured in docs/solver.md).
     #[default]
