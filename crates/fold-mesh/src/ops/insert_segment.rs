@@ -488,7 +488,7 @@ impl Mesh {
             let pv = self.uv(v);
             v != w.end
                 && !self.is_boundary_edge(hh.edge())
-                && w.line.s(pv) > here.s + 1e-9
+                && w.line.ahead(here.s, pv)
                 && w.line.off(pv) <= w.mrel * self.vertex_scale(v)
                 && self.snap_onto(v, w.line.foot(pv), w.mrel, w.moves, w.tr)
         })
@@ -503,7 +503,7 @@ impl Mesh {
             && (v == w.end
                 || (!self.is_boundary_vertex(v)
                     && w.line.off(self.uv(v)) <= here.tol.max(etol)
-                    && w.line.s(self.uv(v)) > here.s + 1e-9))
+                    && w.line.ahead(here.s, self.uv(v))))
     }
 
     /// Splits the crossed edge at the crossing; the halfedge from `here` to the new vertex.
@@ -529,7 +529,7 @@ impl Mesh {
         }
         let near = if x.u < 0.5 { x.to_a } else { x.to_b };
         let v = self.head(near);
-        if w.line.s(self.uv(v)) > here.s + 1e-9 || v == w.end {
+        if v == w.end || w.line.ahead(here.s, self.uv(v)) {
             return Ok(near);
         }
         let pv = self.uv(v);
@@ -653,6 +653,13 @@ impl Line {
     /// The parameter of the foot of `x` on the line.
     fn s(&self, x: P2) -> f64 {
         dot(sub(x, self.a), self.d) / (self.len * self.len)
+    }
+
+    /// Whether `x` lies strictly between the parameter `s` and the end: a vertex past the end
+    /// would make the crease turn back to it.
+    fn ahead(&self, s: f64, x: P2) -> bool {
+        let sx = self.s(x);
+        sx > s + 1e-9 && sx < 1.0
     }
 
     /// The distance of `x` from the line.

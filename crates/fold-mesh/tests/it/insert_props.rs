@@ -6,7 +6,7 @@
 
 use fold_mesh::{Crease, EdgeKind, FoldId, InsertOptions, Mesh, MeshError, Resolution};
 use proptest::prelude::*;
-use proptest::test_runner::{FailurePersistence, FileFailurePersistence};
+use proptest::test_runner::{FailurePersistence, FileFailurePersistence, RngSeed};
 
 #[derive(Clone, Debug)]
 enum Seg {
@@ -183,11 +183,25 @@ fn check(m: &mut Mesh, p: [f64; 2], q: [f64; 2], fold: u32) -> Result<(), TestCa
 const REGRESSIONS: FileFailurePersistence =
     FileFailurePersistence::WithSource("proptest-regressions");
 
+/// A fixed seed and 512 cases, so that a run (CI's included) is the same every time; the
+/// environment's `PROPTEST_RNG_SEED` and `PROPTEST_CASES` explore further. A failure found
+/// that way goes into the regressions file, which every run replays first.
 fn config() -> ProptestConfig {
+    let from_env = ProptestConfig::default();
+    let set = |name: &str| std::env::var_os(name).is_some();
     ProptestConfig {
-        cases: 512,
+        cases: if set("PROPTEST_CASES") {
+            from_env.cases
+        } else {
+            512
+        },
+        rng_seed: if set("PROPTEST_RNG_SEED") {
+            from_env.rng_seed
+        } else {
+            RngSeed::Fixed(0x5eed_f01d)
+        },
         failure_persistence: Some(Box::new(REGRESSIONS)),
-        ..ProptestConfig::default()
+        ..from_env
     }
 }
 
