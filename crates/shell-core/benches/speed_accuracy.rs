@@ -20,7 +20,7 @@ use std::fmt::Write as _;
 
 use plotters::prelude::*;
 use shell_core::reference::{cantilever, crease, rollup, swing, Config, Outcome, Run};
-use shell_core::Integrator;
+use shell_core::{BendingModel, Integrator};
 
 const INTEGRATORS: [Integrator; 6] = [
     Integrator::QuasiStatic,
@@ -48,6 +48,7 @@ fn cfg(integrator: Integrator, dt: f64, edge_length: f64, reuse: bool) -> Config
         dt,
         edge_length,
         reuse,
+        bending: BendingModel::Hinge,
     }
 }
 

@@ -17,6 +17,11 @@ impl ShellModel {
     /// 30 elements between two clamps: its end moment 2.9 % low; re-weighted, 0.05 %; see
     /// `reference::rollup`, behind the `reference` feature).
     ///
+    /// Under [`crate::BendingModel::Midedge`] the clamp's faces leave the bending energy and
+    /// the free faces beside them take the clamp's normal at the shared edge, where the
+    /// clamp holds the slope (an average with the clamp's face would put half the slope jump
+    /// into the clamp).
+    ///
     /// Apply it once, after building the model and pinning the clamps: it scales the current
     /// coefficients. Pins that hold faces still but are not clamps (a few vertices held
     /// while creases fold) are not affected unless all three vertices of a face are pinned.
@@ -26,6 +31,7 @@ impl ShellModel {
             .iter()
             .map(|f| f.iter().all(|&v| pins.is_pinned(v)))
             .collect();
+        self.hold_midedge_clamps(&rigid);
         let mut changed = Vec::new();
         for (i, h) in self.hinges().iter().enumerate() {
             let [a, b] = h.faces.map(|f| f.idx());

@@ -549,6 +549,9 @@ impl ShellModel {
         let mut grad = Vec::with_capacity(18);
         let mut hess = Vec::with_capacity(18 * 18);
         for (i, f) in self.midedge.iter().enumerate() {
+            if f.rigid {
+                continue;
+            }
             let q = f.verts.map(|v| x[v]);
             let o = f.opposite.map(|v| v.map(|v| x[v]));
             let element = || Element::MidedgeFace {
@@ -604,7 +607,7 @@ impl ShellModel {
         for f in &mut self.midedge {
             let q = f.verts.map(|v| x[v]);
             let o = f.opposite.map(|v| v.map(|v| x[v]));
-            f.rest.b_bar = second_fundamental_form(&q, &o);
+            f.rest.b_bar = second_fundamental_form(&q, &o, f.rest.held);
         }
         Ok(())
     }
@@ -647,10 +650,43 @@ impl ShellModel {
                 None => second_fundamental_form(
                     &f.verts.map(|v| x[v]),
                     &f.opposite.map(|v| v.map(|v| x[v])),
+                    f.rest.held,
                 ),
             };
         }
         Ok(())
+    }
+
+    /// Under [`BendingModel::Midedge`]: the faces marked `rigid` (by face index) are a clamp,
+    /// outside the sheet (no bending energy), and a free face beside one takes the clamp's
+    /// normal at their shared edge ([`MidedgeRest::held`]): the clamp holds the paper's
+    /// slope there. Returns how many edges are held; no effect under hinges.
+    pub(crate) fn hold_midedge_clamps(&mut self, rigid: &[bool]) -> usize {
+        if self.midedge.is_empty() {
+            return 0;
+        }
+        for (f, &r) in self.midedge.iter_mut().zip(rigid) {
+            f.rigid = r;
+        }
+        let mut held = 0;
+        for h in self.hinges.iter().filter(|h| !h.kind.is_crease()) {
+            let [_, _, a, b] = h.verts.map(|v| v.idx());
+            let [fa, fb] = h.faces.map(|f| f.idx());
+            // Face `fa`'s edge opposite `a` is shared with `fb`, and the other way round.
+            for (free, own, other) in [(fa, a, fb), (fb, b, fa)] {
+                if rigid[other] && !rigid[free] {
+                    let face = &mut self.midedge[free];
+                    let k = face
+                        .verts
+                        .iter()
+                        .position(|&v| v == own)
+                        .expect("hinge vertex in its face");
+                    face.rest.held[k] = true;
+                    held += 1;
+                }
+            }
+        }
+        held
     }
 
     /// The bending model.
@@ -861,6 +897,8 @@ struct MidedgeFace {
     /// creases (which bend through their own springs).
     opposite: [Option<usize>; 3],
     rest: MidedgeRest,
+    /// Part of a clamp ([`ShellModel::clamp_pinned_faces`]): held rigid, outside the sheet.
+    rigid: bool,
 }
 
 impl MidedgeFace {
@@ -903,6 +941,7 @@ fn midedge_faces(
                 verts,
                 opposite,
                 rest: r,
+                rigid: false,
             })
         })
         .collect()

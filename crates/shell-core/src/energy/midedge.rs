@@ -26,6 +26,13 @@
 //! the material's own Poisson ratio (unlike the hinge, whose energy on near-equilateral
 //! meshes has a bending Poisson ratio set by the mesh, not the material).
 //!
+//! An edge shared with a clamp (a face held rigid, [`MidedgeRest::held`]) counts twice,
+//! `Iᵢ = 2 wᵢ · mᵢ / |mᵢ|`: the clamp holds the paper's slope there, so the normal at the
+//! edge is the clamp's, whose angle to the face is twice the average's (to first order).
+//! Taking the clamp's normal itself would give `|wᵢ| sin θ` for a face turned by θ against
+//! the clamp, which falls back to zero as the face folds flat onto it (a roll-up found that
+//! state); the doubled average grows with θ up to 180° as every other edge does.
+//!
 //! Derivatives: exact, by the chain rule through the three entries (the energy is quadratic
 //! in them) with each entry's derivatives in closed form ([`midedge_energy_derivatives`]),
 //! over the element's 18 coordinates (`q₀, q₁, q₂` and the three opposite vertices; a
@@ -79,6 +86,9 @@ pub struct MidedgeRest {
     pub area: f64,
     /// The rest second fundamental form `ĪI` (zero for flat paper).
     pub b_bar: Matrix2<f64>,
+    /// Per edge (opposite `qᵢ`): the neighbour across it is held rigid (a clamp), whose
+    /// normal the paper takes at the edge (its entry counts twice; module docs).
+    pub held: [bool; 3],
 }
 
 impl MidedgeRest {
@@ -95,6 +105,7 @@ impl MidedgeRest {
             abar_inv: abar.try_inverse()?,
             area: 0.5 * det.sqrt(),
             b_bar,
+            held: [false; 3],
         })
     }
 }
@@ -122,18 +133,39 @@ impl PlateConstants {
 }
 
 /// The entries `(I₀, I₁, I₂)` of the face `q` with opposite vertices `o` (`None`: the
-/// edge bends as a boundary). The neighbour across the edge opposite `qᵢ` is the face
-/// `(q_{i+2}, q_{i+1}, oᵢ)`: the shared edge reversed, as in a consistently oriented mesh.
-fn entries<S: DualNum<Primitive = f64> + Copy>(q: [V3<S>; 3], o: [Option<V3<S>>; 3]) -> [S; 3] {
+/// edge bends as a boundary) and neighbours `held` rigid. The neighbour across the edge
+/// opposite `qᵢ` is the face `(q_{i+2}, q_{i+1}, oᵢ)`: the shared edge reversed, as in a
+/// consistently oriented mesh.
+fn entries<S: DualNum<Primitive = f64> + Copy>(
+    q: [V3<S>; 3],
+    o: [Option<V3<S>>; 3],
+    held: [bool; 3],
+) -> [S; 3] {
     let n = q[1].sub(q[0]).cross(q[2].sub(q[0]));
+    let unit = |v: V3<S>| {
+        let l = v.norm2().sqrt();
+        V3 {
+            x: v.x / l,
+            y: v.y / l,
+            z: v.z / l,
+        }
+    };
     std::array::from_fn(|i| {
         let (a, b) = (q[(i + 1) % 3], q[(i + 2) % 3]);
         let w = a.add(b).sub(q[i].scale(2.0));
         let m = match o[i] {
-            Some(oi) => n.add(a.sub(b).cross(oi.sub(b))),
+            Some(oi) => {
+                let across = a.sub(b).cross(oi.sub(b));
+                unit(n).add(unit(across))
+            }
             None => n,
         };
-        w.dot(m) / m.dot(m).sqrt()
+        let entry = w.dot(m) / m.dot(m).sqrt();
+        if held[i] {
+            entry * 2.0
+        } else {
+            entry
+        }
     })
 }
 
@@ -144,7 +176,7 @@ fn energy_of<S: DualNum<Primitive = f64> + Copy>(
     q: [V3<S>; 3],
     o: [Option<V3<S>>; 3],
 ) -> S {
-    let [i0, i1, i2] = entries(q, o);
+    let [i0, i1, i2] = entries(q, o, rest.held);
     // D = II − ĪI (symmetric), M = ā⁻¹ D.
     let d = [
         [i0 + i1 - rest.b_bar[(0, 0)], i0 - rest.b_bar[(0, 1)]],
@@ -158,10 +190,18 @@ fn energy_of<S: DualNum<Primitive = f64> + Copy>(
     (tr * tr * (0.5 * c.alpha) + tr_m2 * c.beta) * (c.thickness_cubed_12 * rest.area)
 }
 
-/// The second fundamental form `II` of the face `q` with opposite vertices `o`, in its
-/// barycentric basis.
-pub fn second_fundamental_form(q: &[Vec3; 3], o: &[Option<Vec3>; 3]) -> Matrix2<f64> {
-    let [i0, i1, i2] = entries::<f64>(q.map(|v| V3::lift(&v)), o.map(|v| v.map(|v| V3::lift(&v))));
+/// The second fundamental form `II` of the face `q` with opposite vertices `o` and
+/// neighbours `held` rigid ([`MidedgeRest::held`]), in its barycentric basis.
+pub fn second_fundamental_form(
+    q: &[Vec3; 3],
+    o: &[Option<Vec3>; 3],
+    held: [bool; 3],
+) -> Matrix2<f64> {
+    let [i0, i1, i2] = entries::<f64>(
+        q.map(|v| V3::lift(&v)),
+        o.map(|v| v.map(|v| V3::lift(&v))),
+        held,
+    );
     Matrix2::new(i0 + i1, i0, i0, i0 + i2)
 }
 
@@ -201,8 +241,9 @@ pub fn midedge_energy_derivatives(
     for k in 0..3 {
         if let Some(ok) = o[k] {
             let (v, g, h) = entry_derivatives(q, ok, k);
-            entry[k] = v;
-            d_entry[k] = Some((g, h));
+            let s = if rest.held[k] { 2.0 } else { 1.0 };
+            entry[k] = s * v;
+            d_entry[k] = Some((s * g, s * h));
         }
     }
     // D = II − ĪI, M = ā⁻¹ D, and the derivatives of E in the entries.
@@ -263,57 +304,70 @@ pub fn midedge_energy_derivatives(
 /// Entry `Iₖ` of the edge opposite `qₖ` with neighbour vertex `o`, with its gradient and
 /// Hessian over `(qₖ, q_{k+1}, q_{k+2}, o)` =: `(p, a, b, o)`, in closed form.
 ///
-/// `I = w·m̂`, `w = a + b − 2p`, `m = (a − p) × (b − p) + (a − b) × (o − b)`, `m̂ = m/ℓ`,
-/// `ℓ = |m|`. With `P = (1 − m̂m̂ᵀ)/ℓ` (so `dm̂ = P dm`) and the Jacobians `J_w`, `J_m`:
-/// `∇I = J_wᵀ m̂ + J_mᵀ P w`, and
-/// `∇²I = J_wᵀ P J_m + J_mᵀ P J_w + J_mᵀ Q J_m + Σ_c (Pw)_c ∇²m_c`,
-/// `Q = −[(Pw) m̂ᵀ + m̂ (Pw)ᵀ + (m̂·w) P]/ℓ` the derivative of `Pw` in `m`; each cross
-/// product `u × v` of `m` contributes `∂(u × v)/∂u = −[v]×`, `∂/∂v = [u]×`, and to
-/// `λ·∇²(u × v)` the blocks `−[λ]×` (u, v) and `[λ]×` (v, u).
+/// `I = w·m̂`, `w = a + b − 2p`, `m = n̂₁ + n̂₂` the sum of the unit normals of the two cross
+/// products `N₁ = (a − p) × (b − p)` (the face) and `N₂ = (a − b) × (o − b)` (the
+/// neighbour), `m̂ = m/ℓ`, `ℓ = |m|`. With `P(x) = (1 − x̂x̂ᵀ)/|x|` (so `dx̂ = P(x) dx`),
+/// `P = P(m)`, `Rᵢ = P(Nᵢ)`, the Jacobians `J_w`, `J_Nᵢ` and `J_m = Σ Rᵢ J_Nᵢ`:
+/// `∇I = J_wᵀ m̂ + J_mᵀ λ`, `λ = P w`, and
+/// `∇²I = J_wᵀ P J_m + J_mᵀ P J_w + J_mᵀ Q(m, w) J_m
+///        + Σᵢ [J_Nᵢᵀ Q(Nᵢ, λ) J_Nᵢ + Σ_c (Rᵢλ)_c ∇²Nᵢ,c]`,
+/// `Q(x, y) = −[(P(x)y) x̂ᵀ + x̂ (P(x)y)ᵀ + (x̂·y) P(x)]/|x|` the derivative of `P(x) y` in
+/// `x`; each cross product `u × v` contributes `∂(u × v)/∂u = −[v]×`, `∂/∂v = [u]×`, and to
+/// `μ·∇²(u × v)` the blocks `−[μ]×` (u, v) and `[μ]×` (v, u).
 fn entry_derivatives(q: &[Vec3; 3], o: Vec3, k: usize) -> (f64, Vec12, Mat12) {
     use nalgebra::Matrix3;
     let (p, a, b) = (q[k], q[(k + 1) % 3], q[(k + 2) % 3]);
-    // The two cross products of m: (u, v) and the vertices (index, sign) each is made of.
+    // The two cross products: (u, v) and the vertices (index, sign) each is made of.
     type Terms = [(usize, f64); 2];
     let crosses: [(Vec3, Terms, Vec3, Terms); 2] = [
         (a - p, [(1, 1.0), (0, -1.0)], b - p, [(2, 1.0), (0, -1.0)]),
         (a - b, [(1, 1.0), (2, -1.0)], o - b, [(3, 1.0), (2, -1.0)]),
     ];
-    let m: Vec3 = crosses.iter().map(|(u, _, v, _)| u.cross(v)).sum();
+    let unit_proj = |x: &Vec3| -> (Vec3, Matrix3<f64>, f64) {
+        let l = x.norm();
+        let xh = x / l;
+        (xh, (Matrix3::identity() - xh * xh.transpose()) / l, l)
+    };
+    let q_of = |xh: &Vec3, proj: &Matrix3<f64>, l: f64, y: &Vec3| -> Matrix3<f64> {
+        let py = proj * y;
+        -(py * xh.transpose() + xh * py.transpose() + xh.dot(y) * proj) / l
+    };
+    let jns = crosses.map(|(u, tu, v, tv)| {
+        let mut jn = SMatrix::<f64, 3, 12>::zeros();
+        for (vert, s) in tu {
+            let mut blk = jn.fixed_view_mut::<3, 3>(0, 3 * vert);
+            blk -= s * v.cross_matrix();
+        }
+        for (vert, s) in tv {
+            let mut blk = jn.fixed_view_mut::<3, 3>(0, 3 * vert);
+            blk += s * u.cross_matrix();
+        }
+        jn
+    });
+    let units = crosses.map(|(u, _, v, _)| unit_proj(&u.cross(&v)));
+    let m: Vec3 = units.iter().map(|(nh, _, _)| nh).sum();
+    let jm: SMatrix<f64, 3, 12> = units.iter().zip(&jns).map(|((_, r, _), jn)| r * jn).sum();
     let w = a + b - 2.0 * p;
-    let l = m.norm();
-    let mh = m / l;
+    let (mh, proj, l) = unit_proj(&m);
     let value = w.dot(&mh);
     let mut jw = SMatrix::<f64, 3, 12>::zeros();
     for (vert, s) in [(0, -2.0), (1, 1.0), (2, 1.0)] {
         jw.fixed_view_mut::<3, 3>(0, 3 * vert)
             .copy_from(&(s * Matrix3::identity()));
     }
-    let mut jm = SMatrix::<f64, 3, 12>::zeros();
-    for (u, tu, v, tv) in &crosses {
-        for &(vert, s) in tu {
-            let mut blk = jm.fixed_view_mut::<3, 3>(0, 3 * vert);
-            blk -= s * v.cross_matrix();
-        }
-        for &(vert, s) in tv {
-            let mut blk = jm.fixed_view_mut::<3, 3>(0, 3 * vert);
-            blk += s * u.cross_matrix();
-        }
-    }
-    let proj = (Matrix3::identity() - mh * mh.transpose()) / l;
-    let pw = proj * w;
-    let grad = jw.transpose() * mh + jm.transpose() * pw;
-    let q_m = -(pw * mh.transpose() + mh * pw.transpose() + mh.dot(&w) * proj) / l;
+    let lam = proj * w;
+    let grad = jw.transpose() * mh + jm.transpose() * lam;
     let cross_w = jw.transpose() * proj * jm;
-    let mut hess = cross_w + cross_w.transpose() + jm.transpose() * q_m * jm;
-    let lam = pw.cross_matrix();
-    for (_, tu, _, tv) in &crosses {
+    let mut hess = cross_w + cross_w.transpose() + jm.transpose() * q_of(&mh, &proj, l, &w) * jm;
+    for (((_, tu, _, tv), (nh, r, ln)), jn) in crosses.iter().zip(&units).zip(&jns) {
+        hess += jn.transpose() * q_of(nh, r, *ln, &lam) * jn;
+        let mu = (r * lam).cross_matrix();
         for &(i, si) in tu {
             for &(j, tj) in tv {
                 let mut uv = hess.fixed_view_mut::<3, 3>(3 * i, 3 * j);
-                uv -= (si * tj) * lam;
+                uv -= (si * tj) * mu;
                 let mut vu = hess.fixed_view_mut::<3, 3>(3 * j, 3 * i);
-                vu += (si * tj) * lam;
+                vu += (si * tj) * mu;
             }
         }
     }

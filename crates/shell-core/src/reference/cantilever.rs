@@ -1,25 +1,31 @@
-//! A strip clamped at one end (two columns of vertices, so the clamp holds the slope too)
-//! and bent by its own weight or by a tip load, against the inextensible
-//! [`elastica`](super::elastica::elastica()).
+//! A strip clamped at one end and bent by its own weight or by a tip load, against the
+//! inextensible [`elastica`](super::elastica::elastica()) with the plate's stiffness,
+//! `EI = D·b`.
 //!
-//! The strip: kami, length L (free, from the clamp's inner column to the tip), width L/4,
-//! edge length `config.edge_length`. Self-weight: L is chosen so that `w = qL³/(D b)`
-//! holds for the given w with `q = ρ t g b`. Tip load: L is the length of the self-weight
-//! strip at w = 1, gravity is off, and `P = k D b / L²` is spread evenly over the tip
-//! vertices, staying vertical.
+//! The strip: kami, length L (free, from the clamp's edge to the tip), width about L/4 (in
+//! whole edges), meshed with its rows across it ([`super::strip_rows_across`], edge length
+//! `config.edge_length`), so that the clamp's edge and the tip are straight columns of
+//! edges. The clamp is the row before L: its faces are pinned rigid
+//! ([`crate::ShellModel::clamp_pinned_faces`], which holds the slope at the clamp's edge for
+//! either bending model). Self-weight: L is chosen so that `w = qL³/(D b)` holds for the
+//! given w with `q = ρ t g b`. Tip load: L is the length of the self-weight strip at w = 1,
+//! gravity is off, and `P = k D b / L²` is spread evenly over the tip vertices, staying
+//! vertical.
 //!
-//! The reference uses the model's effective stiffness [`FREE_STRIP_STIFFNESS`]` · D`: the
-//! elastica of `w · 9/8` (or `k · 9/8`); the errors against the elastica with D are
-//! reported as `deflection_vs_d` and `shortening_vs_d`.
+//! Kami's Poisson ratio is 0.3, so a strip this narrow is not quite the wide plate that
+//! `D·b` assumes: where it bends gently it relieves its curvature across near its free
+//! sides and is softer (the beam's `E t³ b / 12 = (1 − ν²) D b` is its narrow limit). The
+//! hinge model, whose bending Poisson ratio comes from the mesh, has no such response on
+//! these meshes.
 //!
 //! Quasi-static runs ramp the load linearly over the first second of pseudo-time in steps
 //! of dt and then settle; dynamic runs drop the sheet under the full load and settle
 //! (within [`MAX_TIME`] s).
 
 use super::elastica::elastica;
-use super::{pin_where, rectangle, rel, Config, Meter, Outcome, Run, FREE_STRIP_STIFFNESS};
+use super::{pin_where, rel, strip_rows_across, Config, Meter, Outcome, Run};
 use crate::{step, Workspace};
-use crate::{Integrator, Material, ModelOptions, Schedule, ShellModel, State, Vec3};
+use crate::{Integrator, Material, Schedule, ShellModel, State, Vec3};
 
 /// Simulated time a dynamic run may take to come to rest (s).
 pub const MAX_TIME: f64 = 6.0;
@@ -55,28 +61,22 @@ pub fn length(load: Load) -> f64 {
     (w * mat.bending_stiffness() / (mat.mass_per_area() * G)).cbrt()
 }
 
-/// Tip deflection and shortening over L that the model converges to (the elastica with
-/// the effective stiffness), and with the plate stiffness D.
-pub fn reference(load: Load) -> ((f64, f64), (f64, f64)) {
-    let s = 1.0 / FREE_STRIP_STIFFNESS;
+/// Tip deflection and shortening over L: the elastica with the plate stiffness D.
+pub fn reference(load: Load) -> (f64, f64) {
     match load {
-        Load::Weight(w) => (elastica(w * s, 0.0), elastica(w, 0.0)),
-        Load::Tip(k) => (elastica(0.0, k * s), elastica(0.0, k)),
+        Load::Weight(w) => elastica(w, 0.0),
+        Load::Tip(k) => elastica(0.0, k),
     }
 }
 
-/// Runs the cantilever at `config`. Errors: `deflection`, `shortening` (against the
-/// elastica with the effective stiffness; the headline is the deflection), and the same
-/// against D.
+/// Runs the cantilever at `config`. Errors: `deflection` (the headline) and `shortening`
+/// against the elastica with D.
 pub fn run(load: Load, config: &Config) -> Run {
     let meter = Meter::start();
     let mat = Material::preset("kami").expect("kami");
     let l = length(load);
-    let b = l / 4.0;
-    // Snap the edge so the clamp column and the tip fall on mesh columns.
-    let n = (l / config.edge_length).round().max(2.0);
-    let h = l / n;
-    let mesh = rectangle(l + h, b, h);
+    let (mesh, h) = strip_rows_across(l, l / 4.0, config.edge_length, 1);
+    let b = mesh.uv_bounds().1[1];
     let gravity = Vec3::new(0.0, 0.0, -G);
     let tip: Vec<usize> = mesh
         .vertices()
@@ -94,9 +94,10 @@ pub fn run(load: Load, config: &Config) -> Run {
         }
     };
     let weight = matches!(load, Load::Weight(_));
-    let mut model = ShellModel::new(&mesh, &mat, &ModelOptions::default()).expect("model");
+    let mut model = ShellModel::new(&mesh, &mat, &config.model_options()).expect("model");
     let mut state = State::flat(&mesh);
     let pins = pin_where(&mesh, |p| p[0] <= h + 1e-9 * l);
+    model.clamp_pinned_faces(&pins);
     let params = config.params();
     let mut ws = Workspace::new();
     let sched = Schedule::new();
@@ -132,13 +133,8 @@ pub fn run(load: Load, config: &Config) -> Run {
     let z = tip.iter().map(|&v| state.x[v].z).sum::<f64>() / tip.len() as f64;
     let x = tip.iter().map(|&v| state.x[v].x).sum::<f64>() / tip.len() as f64;
     let (d, s) = (-z / l, (l - (x - h)) / l);
-    let ((d_ref, s_ref), (d_d, s_d)) = reference(load);
-    let errors = vec![
-        ("deflection", rel(d, d_ref)),
-        ("shortening", rel(s, s_ref)),
-        ("deflection_vs_d", rel(d, d_d)),
-        ("shortening_vs_d", rel(s, s_d)),
-    ];
+    let (d_ref, s_ref) = reference(load);
+    let errors = vec![("deflection", rel(d, d_ref)), ("shortening", rel(s, s_ref))];
     meter.finish(
         load.name(),
         *config,

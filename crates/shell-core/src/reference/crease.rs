@@ -9,9 +9,7 @@
 //! unsettled if it still oscillates).
 
 use super::{pin_where, rectangle, Config, Meter, Outcome, Run};
-use crate::{
-    step, AngleRamp, Material, ModelOptions, Ramp, Schedule, ShellModel, State, Workspace,
-};
+use crate::{step, AngleRamp, Material, Ramp, Schedule, ShellModel, State, Workspace};
 use fold_mesh::{Crease, InsertOptions};
 
 /// The sheet's side (m).
@@ -36,7 +34,7 @@ pub fn run(target_deg: f64, config: &Config) -> Run {
     )
     .expect("crease");
     let mat = Material::preset("kami").expect("kami");
-    let mut model = ShellModel::new(&mesh, &mat, &ModelOptions::default()).expect("model");
+    let mut model = ShellModel::new(&mesh, &mat, &config.model_options()).expect("model");
     let creases: Vec<usize> = (0..model.hinges().len())
         .filter(|&h| model.is_crease(h))
         .collect();

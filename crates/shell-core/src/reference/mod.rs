@@ -29,7 +29,7 @@ pub mod swing;
 
 use std::time::Instant;
 
-use crate::{Integrator, Pins, SolverParams, StepDiagnostics};
+use crate::{BendingModel, Integrator, ModelOptions, Pins, SolverParams, StepDiagnostics};
 use fold_mesh::{Mesh, Resolution};
 
 /// The effective bending stiffness of a strip free to curve across its width, as a fraction
@@ -49,9 +49,19 @@ pub struct Config {
     /// Reuse the numeric factorisation as a CG preconditioner
     /// ([`crate::linsolve::LinearOptions::reuse_factorization`]).
     pub reuse: bool,
+    /// How the paper bends.
+    pub bending: BendingModel,
 }
 
 impl Config {
+    /// The model options of this configuration (the defaults with its bending model).
+    pub fn model_options(&self) -> ModelOptions {
+        ModelOptions {
+            bending: self.bending,
+            ..ModelOptions::default()
+        }
+    }
+
     /// The solver parameters of this configuration.
     pub fn params(&self) -> SolverParams {
         let mut p = SolverParams::new(self.integrator);
@@ -249,6 +259,27 @@ pub fn peak_rss() -> Option<u64> {
 /// A `length × width` rectangle with near-equilateral triangles of edge `edge`.
 pub(crate) fn rectangle(length: f64, width: f64, edge: f64) -> Mesh {
     Mesh::rectangle(length, width, Resolution::EdgeLength(edge)).expect("rectangle mesh")
+}
+
+/// A strip of free length `free` (rounded to whole rows) and width `width` (rounded to
+/// whole edges) with `clamps` more rows for its clamps, meshed with its rows of
+/// near-equilateral triangles across it: rows of height `a ≈ √3/2 · edge` along the strip,
+/// so that every row boundary is a straight column of edges (a clamp's edge, the tip, and
+/// every generator of a cylindrical bend). Returns the mesh (x along the strip from 0) and
+/// `a`.
+pub(crate) fn strip_rows_across(free: f64, width: f64, edge: f64, clamps: usize) -> (Mesh, f64) {
+    let a = free / (free / (edge * 3f64.sqrt() / 2.0)).round().max(2.0);
+    let ell = 2.0 * a / 3f64.sqrt();
+    let b = whole_steps(width, ell);
+    let m = rectangle(b, free + clamps as f64 * a, ell);
+    // Turn it a quarter (x, y) → (y, b − x): a rotation, so faces stay counter-clockwise.
+    let uv = m.uvs().iter().map(|p| [p[1], b - p[0]]).collect();
+    let tris: Vec<[u32; 3]> = m
+        .triangles()
+        .iter()
+        .map(|t| t.map(|v| v.idx() as u32))
+        .collect();
+    (Mesh::from_triangles(uv, &tris).expect("strip mesh"), a)
 }
 
 /// `len` rounded to a whole number (at least one) of `step`s: a strip's width in whole rows

@@ -22,13 +22,12 @@
 //! [`MAX_TIME`] s.
 
 use super::{
-    pin_where, rectangle, rel, whole_steps, Config, Meter, Outcome, Run, FREE_STRIP_STIFFNESS,
+    pin_where, rectangle, rel, strip_rows_across, whole_steps, Config, Meter, Outcome, Run,
+    FREE_STRIP_STIFFNESS,
 };
 use fold_mesh::Mesh;
 
-use crate::{
-    step, Integrator, Material, ModelOptions, Schedule, ShellModel, State, Vec3, Workspace,
-};
+use crate::{step, Integrator, Material, Schedule, ShellModel, State, Vec3, Workspace};
 
 /// Simulated time a dynamic run may take to come to rest (s).
 pub const MAX_TIME: f64 = 6.0;
@@ -87,22 +86,7 @@ fn strip_mesh(rows: Rows, edge: f64) -> (Mesh, f64) {
             let b = whole_steps(WIDTH, h * 3f64.sqrt() / 2.0);
             (rectangle(LENGTH + 2.0 * h, b, h), h)
         }
-        Rows::Across => {
-            // Rows of height a = √3/2 ℓ along the strip, whole edges ℓ across it.
-            let a = LENGTH / (LENGTH / (edge * 3f64.sqrt() / 2.0)).round().max(2.0);
-            let ell = 2.0 * a / 3f64.sqrt();
-            let b = whole_steps(WIDTH, ell);
-            let m = rectangle(b, LENGTH + 2.0 * a, ell);
-            // Turn it a quarter (x, y) → (y, b − x): a rotation, so faces stay
-            // counter-clockwise.
-            let uv = m.uvs().iter().map(|p| [p[1], b - p[0]]).collect();
-            let tris: Vec<[u32; 3]> = m
-                .triangles()
-                .iter()
-                .map(|t| t.map(|v| v.idx() as u32))
-                .collect();
-            (Mesh::from_triangles(uv, &tris).expect("strip mesh"), a)
-        }
+        Rows::Across => strip_rows_across(LENGTH, WIDTH, edge, 2),
     }
 }
 
@@ -129,7 +113,7 @@ pub fn run_on(phi: f64, config: &Config, rows: Rows) -> Run {
     let mat = Material::preset("kami").expect("kami");
     let (mesh, h) = strip_mesh(rows, config.edge_length);
     let b = mesh.uv_bounds().1[1];
-    let mut model = ShellModel::new(&mesh, &mat, &ModelOptions::default()).expect("model");
+    let mut model = ShellModel::new(&mesh, &mat, &config.model_options()).expect("model");
     let mut state = State::flat(&mesh);
     let tol = 1e-9 * LENGTH;
     let mut pins = pin_where(&mesh, |p| p[0] <= h + tol || p[0] >= LENGTH + h - tol);

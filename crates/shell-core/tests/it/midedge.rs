@@ -74,7 +74,9 @@ fn midedge_derivatives_match_finite_differences() {
             Vec3::new(-0.002, 0.003, 0.0),
             Vec3::new(0.0025, -0.004, 0.0),
         ];
-        let rest = MidedgeRest::new(q0, Matrix2::zeros()).unwrap();
+        let mut rest = MidedgeRest::new(q0, Matrix2::zeros()).unwrap();
+        // Every mix of shared, held (clamp) and missing neighbours.
+        rest.held = [k % 5 == 1, k % 4 == 2, k % 7 == 3];
         let q = q0.map(|p| p + rand_vec(&mut r, 5e-4));
         let present = [k % 2 == 0, true, k % 3 != 0];
         let o: [Option<Vec3>; 3] =
@@ -168,11 +170,11 @@ fn face_bending(
     (e, rest.area, opposite.iter().all(Option::is_some))
 }
 
-/// The energy of a rectangle wrapped on a cylinder of curvature `kappa` against the plate,
-/// as relative errors `(faces with three neighbours, whole sheet)`: the interior faces'
-/// energy against `(D/2) κ² A` over their rest area, and the sheet's against the same over
-/// the whole area. `along`: the mesh's rows run along the curved direction.
-fn cylinder_errors(along: bool, edge: f64) -> (f64, f64) {
+/// The energy of a rectangle wrapped on a cylinder of curvature `kappa` against the plate's
+/// `(D/2) κ² A`, as relative errors over three regions: the faces at least two edge lengths
+/// from the outline (the bulk), the faces with three neighbours, and the whole sheet.
+/// `along`: the mesh's rows run along the curved direction.
+fn cylinder_errors(along: bool, edge: f64) -> CylinderErrors {
     let material = Material::preset("printer-paper").unwrap();
     let c = PlateConstants::of(&material);
     let (w, h, kappa) = (0.06, 0.04, 20.0);
@@ -192,62 +194,85 @@ fn cylinder_errors(along: bool, edge: f64) -> (f64, f64) {
         .map(|p| Vec3::new(p[0], p[1], 0.0))
         .collect();
     let x: Vec<Vec3> = mesh.uvs().iter().map(|&p| wrap(p)).collect();
-    let (mut total, mut interior, mut interior_area) = (0.0, 0.0, 0.0);
+    // (energy, rest area) per region: bulk, interior, sheet.
+    let mut sums = [(0.0, 0.0); 3];
     for f in mesh.faces() {
         let (e, area, interior_face) = face_bending(&mesh, &c, &flat, &x, f);
-        total += e;
-        if interior_face {
-            interior += e;
-            interior_area += area;
+        let verts = mesh.face_vertices(f).map(|v| flat[v.idx()]);
+        let centre = (verts[0] + verts[1] + verts[2]) / 3.0;
+        let margin = centre.x.min(w - centre.x).min(centre.y).min(h - centre.y);
+        for (k, inside) in [margin >= 2.0 * edge, interior_face, true]
+            .into_iter()
+            .enumerate()
+        {
+            if inside {
+                sums[k].0 += e;
+                sums[k].1 += area;
+            }
         }
     }
     let density = 0.5 * material.bending_stiffness() * kappa * kappa;
-    (
-        interior / (density * interior_area) - 1.0,
-        total / (density * w * h) - 1.0,
-    )
+    let [bulk, interior, sheet] = sums.map(|(e, a)| e / (density * a) - 1.0);
+    CylinderErrors {
+        bulk,
+        interior,
+        sheet,
+    }
 }
 
-/// A cylinder (κ = 20 /m, printer paper) against the plate's `(D/2) κ² A` with `D` from the
-/// material. Measured on these near-equilateral meshes: with the rows across the curved
-/// direction the interior faces converge at second order (−0.074, −0.020, −0.005 % at 4, 2,
-/// 1 mm edges); with the rows along it at first order (−3.4, −1.8, −0.89 %): the average
-/// formulation is exact only where the stencil is symmetric about the edge. Faces on the
-/// outline see no curvature across their free edge (it takes the face's own normal), a
-/// deficit one face wide: the whole sheet is −8.4, −4.4, −2.2 % off across the rows and
-/// −1.5, −0.9, −0.4 % along them.
+/// Relative energy errors of a wrapped cylinder by region ([`cylinder_errors`]).
+#[derive(Debug)]
+struct CylinderErrors {
+    bulk: f64,
+    interior: f64,
+    sheet: f64,
+}
+
+/// A cylinder (κ = 20 /m, printer paper, a 6 × 4 cm sheet) against the plate's `(D/2) κ² A`
+/// with `D` from the material, on both orientations of the near-equilateral rows.
+/// Measured (bulk / faces with three neighbours / whole sheet):
+/// - rows across the curved direction: −0.074 / −0.074 / −8.40 % at 4 mm edges, −0.020 /
+///   −0.020 / −4.37 % at 2 mm, −0.005 / −0.005 / −2.18 % at 1 mm;
+/// - rows along it: the bulk as above, with three neighbours −2.83, −1.51, −0.73 %, whole
+///   sheet −2.04, −1.11, −0.54 %.
+///
+/// The bulk converges at second order on either orientation. Next to the outline the
+/// formulation is first order, one face wide: an outline face takes its own normal at its
+/// free edge (libshell's rule) and so reads no curvature across it (the −8.4 % where the
+/// bending crosses straight rows), and where the rows meet the outline at an angle the
+/// half-triangles there average normals of faces that are not symmetric about their shared
+/// edge (the interior faces beside them are off, as the second column shows).
 #[test]
 fn a_cylinder_bends_with_the_plates_stiffness_on_either_mesh_orientation() {
-    let (across, _) = cylinder_errors(false, 0.002);
-    assert!(
-        across.abs() < 1e-3,
-        "rows across: interior {:+.4} %",
-        100.0 * across
-    );
-    let coarse = cylinder_errors(true, 0.004).0;
-    let fine = cylinder_errors(true, 0.001).0;
-    eprintln!(
-        "cylinder: rows across {:+.4} % at 2 mm; rows along {:+.3} % at 4 mm, {:+.3} % at 1 mm",
-        100.0 * across,
-        100.0 * coarse,
-        100.0 * fine
-    );
-    assert!(
-        fine.abs() < 0.01,
-        "rows along: interior {:+.3} % at 1 mm",
-        100.0 * fine
-    );
-    assert!(
-        coarse.abs() > 3.0 * fine.abs(),
-        "rows along: no convergence ({coarse:e} → {fine:e})"
-    );
-    // The outline's deficit shrinks with the face size.
-    let (_, sheet_coarse) = cylinder_errors(false, 0.004);
-    let (_, sheet_fine) = cylinder_errors(false, 0.001);
-    assert!(
-        sheet_fine.abs() < 0.3 * sheet_coarse.abs(),
-        "outline deficit {sheet_coarse:e} → {sheet_fine:e}"
-    );
+    let runs: Vec<(bool, f64, CylinderErrors)> =
+        [(false, 0.004), (false, 0.001), (true, 0.004), (true, 0.001)]
+            .into_iter()
+            .map(|(along, edge)| (along, edge, cylinder_errors(along, edge)))
+            .collect();
+    for (along, edge, e) in &runs {
+        eprintln!(
+            "cylinder, rows {}, {} mm: bulk {:+.3} %, three neighbours {:+.3} %, sheet {:+.3} %",
+            if *along { "along" } else { "across" },
+            1e3 * edge,
+            100.0 * e.bulk,
+            100.0 * e.interior,
+            100.0 * e.sheet
+        );
+        assert!(e.bulk.abs() < 1e-3, "bulk {:+.4} %", 100.0 * e.bulk);
+    }
+    // The outline's layer shrinks with the face size on both orientations.
+    for pair in runs.chunks(2) {
+        let (coarse, fine) = (&pair[0].2, &pair[1].2);
+        assert!(
+            fine.bulk.abs() < 0.3 * coarse.bulk.abs(),
+            "bulk {coarse:?} → {fine:?}"
+        );
+        assert!(
+            fine.sheet.abs() < 0.3 * coarse.sheet.abs(),
+            "sheet {coarse:?} → {fine:?}"
+        );
+        assert!(fine.sheet.abs() < 0.025, "sheet {fine:?}");
+    }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -450,4 +475,173 @@ fn doubly_curved_plates_couple_their_curvatures_through_the_poisson_ratio() {
             100.0 * err
         );
     }
+}
+
+/// The cross-section's curvature of a narrow strip bent along its length, as a multiple of
+/// the bending curvature κ: a 20 × 2 mm strip (t = 0.1 mm, E = 4 GPa, Poisson ratio `nu`)
+/// whose centre line is pinned on a circle of radius 1 m and left free across (Searle's
+/// parameter b²/(R t) = 0.04: the narrow-strip limit, where a plate takes −νκ), solved
+/// quasi-static from the cylinder; `edge` the mesh edge length. The cross-section is the
+/// paper's displacement from the cylinder along its normal, fitted by a parabola in y over
+/// the middle third of the strip.
+fn anticlastic_ratio(nu: f64, edge: f64) -> f64 {
+    use shell_core::{Integrator, Pins, Schedule, SolverParams, State, Workspace};
+    let (l, b, kappa) = (0.02, 0.002, 1.0);
+    let material = Material::new(4e9, nu, 1e-4, 800.0).unwrap();
+    // An even number of rows, so that the centre line is a row of vertices.
+    let rows = (2.0 * (b / (edge * 3f64.sqrt() / 2.0) / 2.0).round()).max(2.0);
+    let mesh = Mesh::rectangle(l, b, Resolution::EdgeLength(b / rows * 2.0 / 3f64.sqrt())).unwrap();
+    let opts = shell_core::ModelOptions {
+        bending: shell_core::BendingModel::Midedge,
+        gravity: None,
+        ..shell_core::ModelOptions::default()
+    };
+    let mut model = shell_core::ShellModel::new(&mesh, &material, &opts).unwrap();
+    let r = 1.0 / kappa;
+    // The cylinder through the strip's middle (tangent horizontal at u = l/2).
+    let cylinder = |u: f64, y: f64| {
+        let th = (u - l / 2.0) / r;
+        (
+            Vec3::new(l / 2.0 + r * th.sin(), y, r * (1.0 - th.cos())),
+            Vec3::new(-th.sin(), 0.0, th.cos()),
+        )
+    };
+    let uv = mesh.uvs().to_vec();
+    let mut pins = Pins::new(uv.len());
+    for (v, p) in uv.iter().enumerate() {
+        if (p[1] - b / 2.0).abs() < 1e-9 {
+            pins.pin(v, cylinder(p[0], p[1]).0);
+        }
+    }
+    assert!(pins.count() > 10, "the centre line is a row of vertices");
+    let mut state = State::flat(&mesh);
+    for (x, p) in state.x.iter_mut().zip(&uv) {
+        *x = cylinder(p[0], p[1]).0;
+    }
+    let params = SolverParams::new(Integrator::QuasiStatic);
+    let mut ws = Workspace::new();
+    shell_core::settle(
+        &params,
+        &mut model,
+        &mut state,
+        &pins,
+        &Schedule::new(),
+        1.0,
+        10.0,
+        &mut ws,
+        |_, _| {},
+    )
+    .unwrap();
+    // Least squares of w = c₀ + c₁ y + c₂ y² over the middle third; κᵧ = 2 c₂.
+    let mut ata = nalgebra::Matrix3::<f64>::zeros();
+    let mut atb = nalgebra::Vector3::<f64>::zeros();
+    for (x, p) in state.x.iter().zip(&uv) {
+        if (p[0] - l / 2.0).abs() > l / 6.0 {
+            continue;
+        }
+        let (on, normal) = cylinder(p[0], p[1]);
+        let w = (x - on).dot(&normal);
+        let y = p[1] - b / 2.0;
+        let row = nalgebra::Vector3::new(1.0, y, y * y);
+        ata += row * row.transpose();
+        atb += row * w;
+    }
+    let c = ata.lu().solve(&atb).unwrap();
+    2.0 * c[2] / kappa
+}
+
+/// A narrow strip bent along its length takes the anticlastic curvature −νκ across it, as
+/// the plate does with the material's own Poisson ratio (ν = 0.3 and 0), at two mesh sizes.
+#[test]
+fn a_narrow_strip_bends_anticlastically_with_the_materials_poisson_ratio() {
+    for edge in [0.0005, 0.00025] {
+        for nu in [0.3, 0.0] {
+            let ratio = anticlastic_ratio(nu, edge);
+            eprintln!(
+                "anticlastic: ν = {nu}, {} mm edges: κᵧ/κₓ = {ratio:+.4}",
+                1e3 * edge
+            );
+            assert!(
+                (ratio + nu).abs() < 0.02,
+                "ν = {nu}, {edge} m edges: κᵧ/κₓ = {ratio:+.4}, the plate −ν"
+            );
+        }
+    }
+}
+
+/// A cantilever of ν = 0 paper (E = 3.5 GPa, t = 0.07 mm, ρ = 857 kg/m³: no anticlastic
+/// curvature, so the plate's `D b` is the beam's `E t³ b / 12`) under its own weight
+/// (w = 1), its rows across it and its clamp's faces rigid
+/// ([`shell_core::ShellModel::clamp_pinned_faces`]), solved quasi-static from flat: the tip
+/// deflection's relative error against the elastica on `n` elements along L.
+fn nu0_cantilever_error(n: usize) -> f64 {
+    use shell_core::{Integrator, Pins, Schedule, SolverParams, State, Workspace};
+    let mat = Material::new(3.5e9, 0.0, 7e-5, 857.0).unwrap();
+    let g = 9.81;
+    let l = (mat.bending_stiffness() / (mat.mass_per_area() * g)).cbrt();
+    // Rows of height a along the strip; the clamp is the first row.
+    let a = l / n as f64;
+    let ell = 2.0 * a / 3f64.sqrt();
+    let b = (l / 4.0 / ell).round().max(1.0) * ell;
+    let across = Mesh::rectangle(b, l + a, Resolution::EdgeLength(ell)).unwrap();
+    let uv = across.uvs().iter().map(|p| [p[1], b - p[0]]).collect();
+    let tris: Vec<[u32; 3]> = across
+        .triangles()
+        .iter()
+        .map(|t| t.map(|v| v.idx() as u32))
+        .collect();
+    let mesh = Mesh::from_triangles(uv, &tris).unwrap();
+    let opts = shell_core::ModelOptions {
+        gravity: Some(Vec3::new(0.0, 0.0, -g)),
+        bending: shell_core::BendingModel::Midedge,
+        ..shell_core::ModelOptions::default()
+    };
+    let mut model = shell_core::ShellModel::new(&mesh, &mat, &opts).unwrap();
+    let mut state = State::flat(&mesh);
+    let mut pins = Pins::new(mesh.n_vertices());
+    for v in mesh.vertices() {
+        if mesh.uv(v)[0] <= a + 1e-12 {
+            pins.pin(v.idx(), state.x[v.idx()]);
+        }
+    }
+    assert!(model.clamp_pinned_faces(&pins) > 0);
+    let mut ws = Workspace::new();
+    let report = shell_core::settle(
+        &SolverParams::new(Integrator::QuasiStatic),
+        &mut model,
+        &mut state,
+        &pins,
+        &Schedule::new(),
+        1.0,
+        5.0,
+        &mut ws,
+        |_, _| {},
+    )
+    .unwrap();
+    assert!(report.settled, "n = {n}: not settled");
+    let tip: Vec<usize> = mesh
+        .vertices()
+        .filter(|&v| (mesh.uv(v)[0] - (l + a)).abs() < 1e-12)
+        .map(|v| v.idx())
+        .collect();
+    let z = tip.iter().map(|&v| state.x[v].z).sum::<f64>() / tip.len() as f64;
+    let (d_ref, _) = shell_core::reference::elastica::elastica(1.0, 0.0);
+    -z / l / d_ref - 1.0
+}
+
+/// The ν = 0 cantilever converges to the plate's elastica at second order. Measured: +1.56,
+/// +0.39, +0.098, +0.025 % at 8, 16, 32, 64 elements along L.
+#[test]
+fn a_cantilever_without_poisson_effect_converges_to_the_plates_elastica() {
+    let (coarse, fine) = (nu0_cantilever_error(16), nu0_cantilever_error(32));
+    eprintln!(
+        "ν = 0 cantilever, mid-edge: {:+.3} % at 16, {:+.3} % at 32 elements",
+        100.0 * coarse,
+        100.0 * fine
+    );
+    assert!(fine.abs() < 0.002, "{:+.3} % at 32 elements", 100.0 * fine);
+    assert!(
+        fine.abs() < 0.35 * coarse.abs(),
+        "no second-order convergence: {coarse:e} → {fine:e}"
+    );
 }

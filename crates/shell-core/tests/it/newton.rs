@@ -5,8 +5,9 @@
 use fold_mesh::{Crease, InsertOptions, Mesh, Resolution};
 use shell_core::reference::{crease, Config, Outcome};
 use shell_core::{
-    step, AngleRamp, Convergence, Hessian, HessianChoice, Integrator, Material, ModelOptions, Pins,
-    Ramp, Schedule, ShellModel, SolverParams, State, StepDiagnostics, Vec3, Workspace,
+    step, AngleRamp, BendingModel, Convergence, Hessian, HessianChoice, Integrator, Material,
+    ModelOptions, Pins, Ramp, Schedule, ShellModel, SolverParams, State, StepDiagnostics, Vec3,
+    Workspace,
 };
 
 /// A 0.1 × 0.05 m kami strip with a valley crease across its middle, the half x < 0.05
@@ -183,6 +184,7 @@ fn a_slow_blow_up_fails_against_the_energy_supplied() {
             dt: 1.0 / 120.0,
             edge_length: 0.02,
             reuse: true,
+            bending: BendingModel::Hinge,
         },
     );
     match &run.outcome {
@@ -200,6 +202,7 @@ fn a_slow_blow_up_fails_against_the_energy_supplied() {
             dt: 1.0 / 120.0,
             edge_length: 0.02,
             reuse: true,
+            bending: BendingModel::Hinge,
         },
     );
     assert_eq!(damped.outcome, Outcome::Stable);

@@ -1,12 +1,11 @@
 //! Each reference problem of `shell_core::reference` at one cheap configuration, asserting
 //! its error bound so that accuracy cannot silently regress. The bounds are what the model
-//! reaches there (see each test), against the references with the hinge model's effective
-//! stiffness 8/9 D where a strip is free to curve across its width.
+//! reaches there (see each test), against the plate's references.
 
 use shell_core::reference::{
     cantilever, crease, elastica::elastica, rollup, swing, Config, Outcome, Run,
 };
-use shell_core::Integrator;
+use shell_core::{BendingModel, Integrator};
 
 fn cfg(integrator: Integrator, dt: f64, edge_length: f64) -> Config {
     Config {
@@ -14,6 +13,7 @@ fn cfg(integrator: Integrator, dt: f64, edge_length: f64) -> Config {
         dt,
         edge_length,
         reuse: true,
+        bending: BendingModel::Hinge,
     }
 }
 
@@ -118,33 +118,43 @@ fn rollup_at_a_small_angle_stays_on_the_arc() {
     assert!(get("energy") < 0.03, "energy off by {}", get("energy"));
 }
 
+/// The cantilevers on 16 elements along L (rows across the strip, the clamp's faces rigid),
+/// quasi-static in 4 load increments, with either bending model, against the elastica with
+/// the plate's `D·b`. Measured (hinge / mid-edge): w = 1 +2.04 / +1.77 %, w = 5 0.39 /
+/// 0.43 %, k = 1 0.81 / 0.72 %, k = 4 0.19 / 0.24 %. The gentlest, w = 1, is a narrow strip
+/// for its curvature (Searle's b²/(R t) ≈ 25 at the clamp), which kami (ν = 0.3) relieves
+/// across near its free sides: softer than the wide plate (the mid-edge model converges to
+/// +2.4 % at 64 elements; the beam's `(1 − ν²) D b` would be about +9 %).
 #[test]
-fn cantilevers_match_the_elastica_with_the_effective_stiffness() {
-    // 32 elements along L, quasi-static in 4 load increments: the tip deflection is within
-    // 2 % of the elastica with 8/9 D (measured 0.4 %, 1.5 %, 2.0 %, 0.3 %); against the
-    // elastica with D it is 3–12 % off, which is the hinge model, not the solver.
-    for load in [
-        cantilever::Load::Weight(1.0),
-        cantilever::Load::Weight(5.0),
-        cantilever::Load::Tip(1.0),
-        cantilever::Load::Tip(4.0),
-    ] {
-        let l = cantilever::length(load);
-        let r = cantilever::run(load, &cfg(Integrator::QuasiStatic, 0.25, l / 32.0));
-        show(&r);
-        assert_eq!(r.outcome, Outcome::Stable, "{}", r.problem);
-        assert!(
-            r.error < 0.02,
-            "{}: deflection off by {}",
-            r.problem,
-            r.error
-        );
-        assert!(
-            r.get("shortening").unwrap() < 0.06,
-            "{}: shortening off by {:?}",
-            r.problem,
-            r.get("shortening")
-        );
+fn cantilevers_match_the_plates_elastica() {
+    for bending in [BendingModel::Hinge, BendingModel::Midedge] {
+        for (load, bound) in [
+            (cantilever::Load::Weight(1.0), 0.03),
+            (cantilever::Load::Weight(5.0), 0.01),
+            (cantilever::Load::Tip(1.0), 0.01),
+            (cantilever::Load::Tip(4.0), 0.01),
+        ] {
+            let l = cantilever::length(load);
+            let config = Config {
+                bending,
+                ..cfg(Integrator::QuasiStatic, 0.25, l / 16.0)
+            };
+            let r = cantilever::run(load, &config);
+            show(&r);
+            assert_eq!(r.outcome, Outcome::Stable, "{}", r.problem);
+            assert!(
+                r.error < bound,
+                "{} {bending:?}: deflection off by {}",
+                r.problem,
+                r.error
+            );
+            assert!(
+                r.get("shortening").unwrap() < 2.0 * bound + 0.01,
+                "{} {bending:?}: shortening off by {:?}",
+                r.problem,
+                r.get("shortening")
+            );
+        }
     }
 }
 

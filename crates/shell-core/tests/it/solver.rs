@@ -639,29 +639,3 @@ fn max_angle_step_splits_a_step_until_no_rest_angle_moves_more() {
     bad.max_angle_step = Some(0.0);
     assert!(bad.validate().unwrap_err().contains("max_angle_step"));
 }
-
-/// The mid-edge model's cantilever of ν = 0 paper (no anticlastic curvature, so the plate's
-/// `D b` is the beam's `E t³ b / 12`) against the elastica of w = 1. Measured: +11.5 %,
-/// +6.8 %, +5.8 %, +4.7 % too soft at 8, 16, 24, 32 elements along L, converging at about
-/// first order (the average formulation on these meshes, with their rows along the bend:
-/// `energy::midedge`'s cylinder test); the 1 % the plate needs is not reached at 32.
-#[test]
-fn midedge_cantilever_converges_towards_the_plates_elastica() {
-    let (d_plate, _) = elastica(1.0);
-    let nu0 = Material::new(3.5e9, 0.0, 7e-5, 857.0).unwrap();
-    let err = |n: usize| {
-        let (d, _) = cantilever_with(n, shell_core::BendingModel::Midedge, nu0);
-        d / d_plate - 1.0
-    };
-    let (coarse, fine) = (err(8), err(16));
-    eprintln!(
-        "mid-edge cantilever, ν = 0: {:+.2} % at 8, {:+.2} % at 16 elements",
-        100.0 * coarse,
-        100.0 * fine
-    );
-    assert!(
-        fine.abs() < coarse.abs(),
-        "no convergence: {coarse:e} → {fine:e}"
-    );
-    assert!(fine.abs() < 0.08, "{:+.2} % at 16 elements", 100.0 * fine);
-}
