@@ -4,8 +4,9 @@
 //! crease ends from its target, and a checksum of the final positions (equal checksums:
 //! bit-identical results).
 //!
-//! `cargo bench -p shell-core --bench scenes [-- NAME ...] [-- --out FILE]` prints a table
-//! and writes `bench/results/scenes.json` (or FILE); NAME picks assets by file stem.
+//! `cargo bench -p shell-core --bench scenes [-- NAME ...] [-- --out FILE] [-- --bending
+//! MODEL]` prints a table and writes `bench/results/scenes.json` (or FILE); NAME picks assets
+//! by file stem, MODEL (`hinge` or `midedge`) replaces every script's `[paper] bending`.
 
 #[path = "../../../bench/machine.rs"]
 mod machine;
@@ -29,7 +30,7 @@ struct Row {
     line_search: f64,
     factor: f64,
     solve: f64,
-    /// Largest and mean |angle − target| over crease hinges (degrees).
+    /// Largest and mean |angle − its last rest angle| over crease hinges (degrees).
     crease_max: f64,
     crease_mean: f64,
     /// Hash of the final positions' bits.
@@ -63,10 +64,13 @@ impl Row {
     }
 }
 
-fn run(path: &std::path::Path) -> Row {
+fn run(path: &std::path::Path, bending: Option<&str>) -> Row {
     let name = path.file_stem().unwrap().to_string_lossy().into_owned();
     let text = std::fs::read_to_string(path).unwrap();
-    let script = parse_script(&text, &path.to_string_lossy()).unwrap();
+    let mut script = parse_script(&text, &path.to_string_lossy()).unwrap();
+    if let Some(b) = bending {
+        script.paper.bending = Some(b.to_string());
+    }
     let mut sim = build(&script).unwrap();
     let mut row = Row {
         name,
@@ -105,9 +109,15 @@ fn run(path: &std::path::Path) -> Row {
     let x = &sim.state().x;
     let angles = sim.model().angles(x);
     let (mut sum, mut n) = (0.0, 0);
-    for (a, t) in angles.iter().zip(sim.model().crease_target_angles()) {
-        if let Some(t) = t {
-            let d = (a - t).abs().to_degrees();
+    // A crease's target is the rest angle it ended on (a sequence may refold it).
+    let rest = sim.model().rest_angles();
+    for ((a, t), r) in angles
+        .iter()
+        .zip(sim.model().crease_target_angles())
+        .zip(rest)
+    {
+        if t.is_some() {
+            let d = (a - r).abs().to_degrees();
             row.crease_max = row.crease_max.max(d);
             sum += d;
             n += 1;
@@ -135,10 +145,17 @@ fn main() {
         .position(|a| a == "--out")
         .and_then(|i| args.get(i + 1).cloned())
         .unwrap_or_else(|| format!("{root}/bench/results/scenes.json"));
+    let bending = args
+        .iter()
+        .position(|a| a == "--bending")
+        .and_then(|i| args.get(i + 1).map(String::as_str));
     let names: Vec<&String> = args
         .iter()
         .enumerate()
-        .filter(|(i, a)| !a.starts_with("--") && (*i == 0 || args[i - 1] != "--out"))
+        .filter(|(i, a)| {
+            !a.starts_with("--")
+                && (*i == 0 || (args[i - 1] != "--out" && args[i - 1] != "--bending"))
+        })
         .map(|(_, a)| a)
         .collect();
     let mut files: Vec<_> = std::fs::read_dir(format!("{root}/assets"))
@@ -169,7 +186,7 @@ fn main() {
     );
     let mut rows = Vec::new();
     for f in &files {
-        let r = run(f);
+        let r = run(f, bending);
         println!(
             "{:<22} {:>5} {:>6} {:>7.2} {:>7.2} {:>8.3} {:>8.2} {:>7.3} {:>7.3} {:>7.3} {:>9.4}  {:016x}",
             r.name,
@@ -188,7 +205,7 @@ fn main() {
         rows.push(r);
     }
     let json = format!(
-        "{{\"bench\":\"scenes\",\"commit\":\"{}\",\"uncommitted\":[{}],\"cpu\":\"{}\",\"cores\":{},\"rows\":[{}]}}\n",
+        "{{\"bench\":\"scenes\",\"commit\":\"{}\",\"uncommitted\":[{}],\"cpu\":\"{}\",\"cores\":{},\"bending\":\"{}\",\"rows\":[{}]}}\n",
         machine::commit(),
         machine::uncommitted()
             .iter()
@@ -197,6 +214,7 @@ fn main() {
             .join(","),
         machine::cpu().replace('"', "'"),
         machine::cores(),
+        bending.unwrap_or("as each script says"),
         rows.iter().map(Row::json).collect::<Vec<_>>().join(",")
     );
     if let Some(dir) = std::path::Path::new(&out).parent() {

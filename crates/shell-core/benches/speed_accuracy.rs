@@ -42,20 +42,30 @@ fn colour(i: Integrator) -> RGBColor {
     }
 }
 
-fn cfg(integrator: Integrator, dt: f64, edge_length: f64, reuse: bool) -> Config {
+/// The bending models every physical problem runs with.
+const BENDINGS: [BendingModel; 2] = [BendingModel::Hinge, BendingModel::Midedge];
+
+fn cfg(
+    integrator: Integrator,
+    dt: f64,
+    edge_length: f64,
+    reuse: bool,
+    bending: BendingModel,
+) -> Config {
     Config {
         integrator,
         dt,
         edge_length,
         reuse,
-        bending: BendingModel::Hinge,
+        bending,
     }
 }
 
 fn report(r: &Run) {
     println!(
-        "{:<22} {:>16} {:>9.2e} {:>8.5} {:>5} {:>11} {:>10.3e} {:>8.3} {:>6} {:>6} {:>5} {:>6} {:>7.1}",
+        "{:<22} {:>7} {:>16} {:>9.2e} {:>8.5} {:>5} {:>11} {:>10.3e} {:>8.3} {:>6} {:>6} {:>5} {:>6} {:>7.1}",
         r.problem,
+        r.config.bending.name(),
         r.config.integrator.name(),
         r.config.dt,
         r.config.edge_length,
@@ -76,8 +86,9 @@ fn main() {
         || std::env::var("SPEED_ACCURACY_QUICK").is_ok_and(|v| v == "1");
     let t0 = std::time::Instant::now();
     println!(
-        "{:<22} {:>16} {:>9} {:>8} {:>5} {:>11} {:>10} {:>8} {:>6} {:>6} {:>5} {:>6} {:>7}",
+        "{:<22} {:>7} {:>16} {:>9} {:>8} {:>5} {:>11} {:>10} {:>8} {:>6} {:>6} {:>5} {:>6} {:>7}",
         "problem",
+        "bending",
         "integrator",
         "dt",
         "edge",
@@ -99,81 +110,8 @@ fn main() {
     let qs = Integrator::QuasiStatic;
     let be = Integrator::BackwardEuler;
 
-    // Roll-up to a circle: quasi-static increments, mesh, reuse; backward Euler settling.
-    let ns: &[f64] = if quick {
-        &[20.0]
-    } else {
-        &[10.0, 20.0, 30.0, 40.0]
-    };
-    for &n in ns {
-        for dt in [0.25, 0.125] {
-            for reuse in [true, false] {
-                let r = rollup::run(TAU, &cfg(qs, dt, rollup::LENGTH / n, reuse));
-                push(r, &mut runs);
-            }
-        }
-    }
-    if !quick {
-        for integ in [be, Integrator::NEWMARK_DAMPED] {
-            let r = rollup::run(TAU, &cfg(integ, 1.0 / 30.0, rollup::LENGTH / 20.0, true));
-            push(r, &mut runs);
-        }
-    }
-
-    // Cantilevers.
-    let loads: &[cantilever::Load] = if quick {
-        &[cantilever::Load::Weight(5.0)]
-    } else {
-        &[
-            cantilever::Load::Weight(1.0),
-            cantilever::Load::Weight(5.0),
-            cantilever::Load::Weight(10.0),
-            cantilever::Load::Tip(1.0),
-            cantilever::Load::Tip(4.0),
-            cantilever::Load::Tip(10.0),
-        ]
-    };
-    let ns: &[f64] = if quick { &[16.0] } else { &[8.0, 16.0, 32.0] };
-    for &load in loads {
-        let l = cantilever::length(load);
-        for &n in ns {
-            for dt in [1.0, 0.25] {
-                for reuse in [true, false] {
-                    if !reuse && dt == 1.0 {
-                        continue;
-                    }
-                    push(cantilever::run(load, &cfg(qs, dt, l / n, reuse)), &mut runs);
-                }
-            }
-        }
-        if !quick {
-            let c = cfg(be, 1.0 / 30.0, l / 16.0, true);
-            push(cantilever::run(load, &c), &mut runs);
-        }
-    }
-
-    // A single crease to 90°: each integrator's equilibrium angle and settling time.
-    let edges: &[f64] = if quick { &[0.01] } else { &[0.02, 0.01, 0.005] };
-    let dts: &[f64] = if quick {
-        &[1.0 / 60.0]
-    } else {
-        &[1.0 / 15.0, 1.0 / 30.0, 1.0 / 60.0, 1.0 / 120.0]
-    };
-    for &edge in edges {
-        for &dt in dts {
-            for integ in [qs, be, Integrator::NEWMARK, Integrator::NEWMARK_DAMPED] {
-                push(crease::run(90.0, &cfg(integ, dt, edge, true)), &mut runs);
-            }
-            if edge == 0.01 {
-                push(crease::run(90.0, &cfg(be, dt, edge, false)), &mut runs);
-            }
-        }
-    }
-
-    // The swing: implicit methods over the horizon; explicit ones, for the stability map,
-    // over at most 4000 steps.
-    let edges: &[f64] = if quick { &[0.01] } else { &[0.02, 0.01] };
-    let dts: &[f64] = if quick {
+    let swing_edges: &[f64] = if quick { &[0.01] } else { &[0.02, 0.01] };
+    let swing_dts: &[f64] = if quick {
         &[0.01]
     } else {
         &[
@@ -184,9 +122,8 @@ fn main() {
             1.0 / 400.0,
         ]
     };
-    let dt_ref = dts.iter().copied().fold(f64::INFINITY, f64::min) / 16.0;
-    let fine_edge = edges.iter().copied().fold(f64::INFINITY, f64::min) / 4.0;
-    let fine = swing::reference(fine_edge, dt_ref, swing::HORIZON);
+    let dt_ref = swing_dts.iter().copied().fold(f64::INFINITY, f64::min) / 16.0;
+    let fine_edge = swing_edges.iter().copied().fold(f64::INFINITY, f64::min) / 4.0;
     let explicit_dts = [1e-6, 4e-6, 1.6e-5, 6.4e-5, 2.56e-4, 1e-3];
     let implicit = [be, Integrator::NEWMARK, Integrator::NEWMARK_DAMPED];
     let explicit = [Integrator::ExplicitEuler, Integrator::SymplecticEuler];
@@ -194,26 +131,107 @@ fn main() {
     // The reference on the stiffness map's mesh at full stiffness, kept from this loop.
     let map_edge = 0.01;
     let mut same_at_map_edge = None;
-    for &edge in edges {
-        let same = swing::reference(edge, dt_ref, swing::HORIZON);
-        for &dt in dts {
-            for integ in implicit {
-                let r = swing::run(&cfg(integ, dt, edge, true), swing::HORIZON, &same, &fine);
-                push(r, &mut runs);
-            }
-        }
-        if !quick {
-            for &dt in &explicit_dts {
-                for integ in explicit {
-                    let c = cfg(integ, dt, edge, true);
-                    let mut r = swing::run(&c, explicit_horizon(dt), &same, &fine);
-                    r.problem = "swing-explicit".into();
+    // Every physical problem with each bending model; the stability maps (explicit steps,
+    // scaled stiffness) with hinges only.
+    for bending in BENDINGS {
+        let cfg =
+            |integrator, dt, edge_length, reuse| cfg(integrator, dt, edge_length, reuse, bending);
+        // Roll-up to a circle: quasi-static increments, mesh, reuse; backward Euler settling.
+        let ns: &[f64] = if quick {
+            &[20.0]
+        } else {
+            &[10.0, 20.0, 30.0, 40.0]
+        };
+        for &n in ns {
+            for dt in [0.25, 0.125] {
+                for reuse in [true, false] {
+                    let r = rollup::run(TAU, &cfg(qs, dt, rollup::LENGTH / n, reuse));
                     push(r, &mut runs);
                 }
             }
         }
-        if edge == map_edge {
-            same_at_map_edge = Some(same);
+        if !quick {
+            for integ in [be, Integrator::NEWMARK_DAMPED] {
+                let r = rollup::run(TAU, &cfg(integ, 1.0 / 30.0, rollup::LENGTH / 20.0, true));
+                push(r, &mut runs);
+            }
+        }
+
+        // Cantilevers.
+        let loads: &[cantilever::Load] = if quick {
+            &[cantilever::Load::Weight(5.0)]
+        } else {
+            &[
+                cantilever::Load::Weight(1.0),
+                cantilever::Load::Weight(5.0),
+                cantilever::Load::Weight(10.0),
+                cantilever::Load::Tip(1.0),
+                cantilever::Load::Tip(4.0),
+                cantilever::Load::Tip(10.0),
+            ]
+        };
+        let ns: &[f64] = if quick { &[16.0] } else { &[8.0, 16.0, 32.0] };
+        for &load in loads {
+            let l = cantilever::length(load);
+            for &n in ns {
+                for dt in [1.0, 0.25] {
+                    for reuse in [true, false] {
+                        if !reuse && dt == 1.0 {
+                            continue;
+                        }
+                        push(cantilever::run(load, &cfg(qs, dt, l / n, reuse)), &mut runs);
+                    }
+                }
+            }
+            if !quick {
+                let c = cfg(be, 1.0 / 30.0, l / 16.0, true);
+                push(cantilever::run(load, &c), &mut runs);
+            }
+        }
+
+        // A single crease to 90°: each integrator's equilibrium angle and settling time.
+        let edges: &[f64] = if quick { &[0.01] } else { &[0.02, 0.01, 0.005] };
+        let dts: &[f64] = if quick {
+            &[1.0 / 60.0]
+        } else {
+            &[1.0 / 15.0, 1.0 / 30.0, 1.0 / 60.0, 1.0 / 120.0]
+        };
+        for &edge in edges {
+            for &dt in dts {
+                for integ in [qs, be, Integrator::NEWMARK, Integrator::NEWMARK_DAMPED] {
+                    push(crease::run(90.0, &cfg(integ, dt, edge, true)), &mut runs);
+                }
+                if edge == 0.01 {
+                    push(crease::run(90.0, &cfg(be, dt, edge, false)), &mut runs);
+                }
+            }
+        }
+
+        // The swing: implicit methods over the horizon, against references with the same
+        // bending model; for hinges, explicit ones too (the stability map), over at most
+        // 4000 steps.
+        let fine = swing::reference_with(fine_edge, dt_ref, swing::HORIZON, 1.0, bending);
+        for &edge in swing_edges {
+            let same = swing::reference_with(edge, dt_ref, swing::HORIZON, 1.0, bending);
+            for &dt in swing_dts {
+                for integ in implicit {
+                    let r = swing::run(&cfg(integ, dt, edge, true), swing::HORIZON, &same, &fine);
+                    push(r, &mut runs);
+                }
+            }
+            if !quick && bending == BendingModel::Hinge {
+                for &dt in &explicit_dts {
+                    for integ in explicit {
+                        let c = cfg(integ, dt, edge, true);
+                        let mut r = swing::run(&c, explicit_horizon(dt), &same, &fine);
+                        r.problem = "swing-explicit".into();
+                        push(r, &mut runs);
+                    }
+                }
+            }
+            if edge == map_edge && bending == BendingModel::Hinge {
+                same_at_map_edge = Some(same);
+            }
         }
     }
     // Stability against stiffness: the swing on 10 mm edges with the paper's Young's modulus
@@ -226,16 +244,17 @@ fn main() {
             } else {
                 None
             };
-            let same = kept
-                .unwrap_or_else(|| swing::reference_with(map_edge, dt_ref, swing::HORIZON, scale));
-            let implicit_points = dts
+            let same = kept.unwrap_or_else(|| {
+                swing::reference_with(map_edge, dt_ref, swing::HORIZON, scale, BendingModel::Hinge)
+            });
+            let implicit_points = swing_dts
                 .iter()
                 .flat_map(|&dt| implicit.map(|i| (i, dt, swing::HORIZON)));
             let explicit_points = explicit_dts
                 .iter()
                 .flat_map(|&dt| explicit.map(|i| (i, dt, explicit_horizon(dt))));
             for (integ, dt, horizon) in implicit_points.chain(explicit_points) {
-                let c = cfg(integ, dt, map_edge, true);
+                let c = cfg(integ, dt, map_edge, true, BendingModel::Hinge);
                 let mut r = swing::run_with(&c, horizon, &same, &same, scale);
                 r.problem = "swing-stiffness".into();
                 push(r, &mut runs);
@@ -280,16 +299,20 @@ fn usable(r: &Run) -> bool {
     matches!(r.outcome, Outcome::Stable) && r.error.is_finite()
 }
 
-/// For each problem, the fastest configuration within 1 % error.
+/// For each problem and bending model, the fastest configuration within 1 % error.
 fn headlines(runs: &[Run]) -> Vec<String> {
     problems(runs)
         .iter()
         .filter(|p| !map_only(p))
-        .map(|p| {
+        .flat_map(|p| BENDINGS.map(|b| (p.clone(), b)))
+        .filter(|(p, b)| runs.iter().any(|r| &r.problem == p && r.config.bending == *b))
+        .map(|(p, bending)| {
+            let of = |r: &&Run| r.problem == p && r.config.bending == bending;
             let best = runs
                 .iter()
-                .filter(|r| &r.problem == p && usable(r) && r.error < 0.01)
+                .filter(|r| of(r) && usable(r) && r.error < 0.01)
                 .min_by(|a, b| a.wall_seconds.total_cmp(&b.wall_seconds));
+            let p = format!("{p} ({})", bending.name());
             match best {
                 Some(r) => format!(
                     "{p}: fastest within 1 %: {} dt {:.4} edge {:.4} reuse {}, error {:.2} %, {:.3} s",
@@ -303,7 +326,7 @@ fn headlines(runs: &[Run]) -> Vec<String> {
                 None => {
                     let least = runs
                         .iter()
-                        .filter(|r| &r.problem == p && usable(r))
+                        .filter(|r| of(r) && usable(r))
                         .map(|r| r.error)
                         .fold(f64::INFINITY, f64::min);
                     format!("{p}: no configuration within 1 % (least error {:.2} %)", 100.0 * least)
@@ -315,7 +338,7 @@ fn headlines(runs: &[Run]) -> Vec<String> {
 
 fn write_results(runs: &[Run], headlines: &[String], total: f64, quick: bool) {
     let mut csv = String::from(
-        "problem,integrator,dt,edge_length,reuse,outcome,error,wall_s,steps,newton,cg,factorizations,rejected,dofs,vertices,peak_rss_bytes,errors\n",
+        "problem,bending,integrator,dt,edge_length,reuse,outcome,error,wall_s,steps,newton,cg,factorizations,rejected,dofs,vertices,peak_rss_bytes,errors\n",
     );
     for r in runs {
         let errs: Vec<String> = r
@@ -325,8 +348,9 @@ fn write_results(runs: &[Run], headlines: &[String], total: f64, quick: bool) {
             .collect();
         let _ = writeln!(
             csv,
-            "{},{},{:.6e},{:.6e},{},{},{:.6e},{:.4},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{:.6e},{:.6e},{},{},{:.6e},{:.4},{},{},{},{},{},{},{},{},{}",
             r.problem,
+            r.config.bending.name(),
             r.config.integrator.name(),
             r.config.dt,
             r.config.edge_length,
@@ -356,6 +380,7 @@ fn write_results(runs: &[Run], headlines: &[String], total: f64, quick: bool) {
                 .collect();
             serde_json::json!({
                 "problem": r.problem,
+                "bending": r.config.bending.name(),
                 "integrator": r.config.integrator.name(),
                 "dt": r.config.dt,
                 "edge_length": r.config.edge_length,
@@ -457,19 +482,27 @@ fn charts(runs: &[Run], prefix: &str) -> Result<(), String> {
             .collect();
         let (x0, x1) = bounds(rs.iter().map(|r| r.wall_seconds));
         let (y0, y1) = bounds(rs.iter().map(|r| r.error.max(1e-6)));
-        // The Pareto front: no other run both faster and more accurate.
-        let mut front: Vec<&Run> = rs
-            .iter()
-            .copied()
-            .filter(|r| {
-                !rs.iter().any(|o| {
-                    o.wall_seconds <= r.wall_seconds
-                        && o.error <= r.error
-                        && (o.wall_seconds < r.wall_seconds || o.error < r.error)
+        // Each bending model's Pareto front: no other run of it both faster and more accurate.
+        let front = |bending: BendingModel| {
+            let of: Vec<&Run> = rs
+                .iter()
+                .copied()
+                .filter(|r| r.config.bending == bending)
+                .collect();
+            let mut front: Vec<&Run> = of
+                .iter()
+                .copied()
+                .filter(|r| {
+                    !of.iter().any(|o| {
+                        o.wall_seconds <= r.wall_seconds
+                            && o.error <= r.error
+                            && (o.wall_seconds < r.wall_seconds || o.error < r.error)
+                    })
                 })
-            })
-            .collect();
-        front.sort_by(|a, b| a.wall_seconds.total_cmp(&b.wall_seconds));
+                .collect();
+            front.sort_by(|a, b| a.wall_seconds.total_cmp(&b.wall_seconds));
+            front
+        };
         png(&format!("{prefix}pareto-{p}"), |root| {
             let mut c = error_chart(
                 &root,
@@ -478,13 +511,22 @@ fn charts(runs: &[Run], prefix: &str) -> Result<(), String> {
                 "wall time (s)",
                 |v| format!("{v:.1e}"),
             )?;
-            c.draw_series(LineSeries::new(
-                front.iter().map(|r| (r.wall_seconds, r.error.max(1e-6))),
-                BLACK.stroke_width(2),
-            ))
-            .map_err(e)?
-            .label("Pareto front")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+            for (bending, col) in [
+                (BendingModel::Hinge, BLACK),
+                (BendingModel::Midedge, RGBColor(120, 60, 160)),
+            ] {
+                let f = front(bending);
+                if f.is_empty() {
+                    continue;
+                }
+                c.draw_series(LineSeries::new(
+                    f.iter().map(|r| (r.wall_seconds, r.error.max(1e-6))),
+                    col.stroke_width(2),
+                ))
+                .map_err(e)?
+                .label(format!("Pareto front, {}", bending.name()))
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));
+            }
             c.draw_series(LineSeries::new(
                 [(x0, 0.01), (x1, 0.01)],
                 RGBColor(150, 150, 150),
@@ -500,14 +542,21 @@ fn charts(runs: &[Run], prefix: &str) -> Result<(), String> {
                 let col = colour(integ);
                 c.draw_series(pts.iter().map(|r| {
                     let at = (r.wall_seconds, r.error.max(1e-6));
-                    if r.config.reuse {
-                        Circle::new(at, 4, col.filled()).into_dyn()
+                    let style = if r.config.reuse {
+                        col.filled()
                     } else {
-                        Circle::new(at, 4, col.stroke_width(1)).into_dyn()
+                        col.stroke_width(1)
+                    };
+                    match r.config.bending {
+                        BendingModel::Hinge => Circle::new(at, 4, style).into_dyn(),
+                        BendingModel::Midedge => TriangleMarker::new(at, 5, style).into_dyn(),
                     }
                 }))
                 .map_err(e)?
-                .label(format!("{} (hollow: no reuse)", integ.name()))
+                .label(format!(
+                    "{} (hollow: no reuse; triangles: mid-edge)",
+                    integ.name()
+                ))
                 .legend(move |(x, y)| Circle::new((x + 10, y), 4, col.filled()));
             }
             c.configure_series_labels()
@@ -566,9 +615,16 @@ fn charts(runs: &[Run], prefix: &str) -> Result<(), String> {
             "degrees of freedom",
             |v| format!("{v:.0}"),
         )?;
-        for (i, p) in ps.iter().enumerate() {
+        let series = ps
+            .iter()
+            .enumerate()
+            .flat_map(|(i, p)| BENDINGS.map(|b| (i, p, b)));
+        for (i, p, bending) in series {
             let mut pts: Vec<(f64, f64)> = Vec::new();
-            for r in rs.iter().filter(|r| &r.problem == p) {
+            for r in rs
+                .iter()
+                .filter(|r| &r.problem == p && r.config.bending == bending)
+            {
                 let x = r.dofs as f64;
                 let y = r.error.max(1e-6);
                 match pts.iter_mut().find(|q| q.0 == x) {
@@ -576,14 +632,25 @@ fn charts(runs: &[Run], prefix: &str) -> Result<(), String> {
                     None => pts.push((x, y)),
                 }
             }
+            if pts.is_empty() {
+                continue;
+            }
             pts.sort_by(|a, b| a.0.total_cmp(&b.0));
             let col = Palette99::pick(i).to_rgba();
-            c.draw_series(LineSeries::new(pts.clone(), col.stroke_width(2)))
+            let label = match bending {
+                BendingModel::Hinge => p.clone(),
+                BendingModel::Midedge => format!("{p}, mid-edge (triangles, thin)"),
+            };
+            let width = if bending == BendingModel::Hinge { 2 } else { 1 };
+            c.draw_series(LineSeries::new(pts.clone(), col.stroke_width(width)))
                 .map_err(e)?
-                .label(p.as_str())
+                .label(label)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));
-            c.draw_series(pts.iter().map(|&q| Circle::new(q, 3, col.filled())))
-                .map_err(e)?;
+            c.draw_series(pts.iter().map(|&q| match bending {
+                BendingModel::Hinge => Circle::new(q, 3, col.filled()).into_dyn(),
+                BendingModel::Midedge => TriangleMarker::new(q, 4, col.filled()).into_dyn(),
+            }))
+            .map_err(e)?;
         }
         c.draw_series(LineSeries::new(
             [(x0, 0.01), (x1, 0.01)],

@@ -57,6 +57,14 @@ pub enum BendingModel {
 }
 
 impl BendingModel {
+    /// The model's name, as [`BendingModel::from_name`] reads it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            BendingModel::Hinge => "hinge",
+            BendingModel::Midedge => "midedge",
+        }
+    }
+
     /// The model named `name` ("hinge" or "midedge").
     ///
     /// # Errors

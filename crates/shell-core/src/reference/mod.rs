@@ -8,18 +8,18 @@
 //! - [`rollup`]: a strip bent by a prescribed end rotation φ; reaction moment and energy
 //!   against `D_eff b φ / L` and `D_eff b φ² / (2L)`.
 //! - [`cantilever`]: a clamped strip under self-weight or a tip load against the
-//!   inextensible [`elastica`].
+//!   inextensible [`elastica`] with `EI = D·b`.
 //! - [`crease`]: a single crease folded to a target angle: the equilibrium angle and the
 //!   time to settle within 1°.
 //! - [`swing`]: a pinned sheet swinging under gravity against runs at dt/16 and on a mesh
 //!   refined twice.
 //!
-//! Stiffness used by the references: a narrow strip, free to curve across its width, bends
-//! with [`FREE_STRIP_STIFFNESS`]` · D` in the Discrete Shells hinge model (its effective
+//! Stiffness used by the references: the plate's, `D = E t³/12(1 − ν²)` with the paper's own
+//! constants (`EI = D·b` for the strips). [`FREE_STRIP_STIFFNESS`] is the Discrete Shells
+//! hinge model's own limit for a narrow strip meshed with its rows along it (its effective
 //! bending Poisson ratio is −1/3 on near-equilateral meshes; `tests/it/solver.rs` measures the
-//! convergence and `docs/solver.md` derives it), so the cantilever references use that
-//! stiffness; the roll-up at φ = 2π is in the wide-plate regime and uses D. Each reports
-//! the error against the other stiffness too.
+//! convergence and `docs/solver.md` derives it): the roll-up reports its errors against that
+//! too, labelled `_vs_8_9d`.
 
 pub mod cantilever;
 pub mod crease;
@@ -32,9 +32,9 @@ use std::time::Instant;
 use crate::{BendingModel, Integrator, ModelOptions, Pins, SolverParams, StepDiagnostics};
 use fold_mesh::{Mesh, Resolution};
 
-/// The effective bending stiffness of a strip free to curve across its width, as a fraction
-/// of the plate stiffness D: `1 − ν_b²` with the hinge model's bending Poisson ratio
-/// `ν_b = −1/3`.
+/// The hinge model's effective bending stiffness of a strip free to curve across its width,
+/// meshed with its rows along it, as a fraction of the plate stiffness D: `1 − ν_b²` with
+/// the hinge model's bending Poisson ratio `ν_b = −1/3` (not the paper's).
 pub const FREE_STRIP_STIFFNESS: f64 = 8.0 / 9.0;
 
 /// One point of the speed/accuracy matrix.

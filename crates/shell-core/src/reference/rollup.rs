@@ -8,8 +8,9 @@
 //! strip (width 25 mm, R = 16 mm, t = 0.07 mm) has a Searle parameter b²/(R t) ≈ 560, the
 //! wide-plate limit, where anticlastic curvature is confined to the edges and the strip
 //! bends cylindrically (`tests/it/cylinder.rs` calibrates the hinges to D there). A narrow
-//! strip would bend with [`FREE_STRIP_STIFFNESS`]` · D` instead (the cantilevers); the
-//! errors against that are reported too (`moment_vs_8_9d`, `energy_vs_8_9d`).
+//! strip meshed with its rows along it would bend with [`FREE_STRIP_STIFFNESS`]` · D` under
+//! hinges (their own limit, not the paper's); the errors against that are reported too
+//! (`moment_vs_8_9d`, `energy_vs_8_9d`).
 //!
 //! The strip is meshed with its rows across it ([`Rows::Across`]; [`run_on`] takes the
 //! other way too) and each clamp is one element long; the clamps' faces are rigid, so the

@@ -17,8 +17,8 @@
 
 use super::{pin_where, rectangle, Config, Meter, Outcome, Run};
 use crate::{
-    step, Integrator, Material, ModelOptions, Pins, Schedule, ShellModel, SolverParams, State,
-    Vec3, Workspace,
+    step, BendingModel, Integrator, Material, ModelOptions, Pins, Schedule, ShellModel,
+    SolverParams, State, Vec3, Workspace,
 };
 use fold_mesh::Mesh;
 
@@ -85,7 +85,7 @@ struct Setup {
     free: Vec<usize>,
 }
 
-fn setup(edge: f64, youngs_scale: f64) -> Setup {
+fn setup(edge: f64, youngs_scale: f64, bending: BendingModel) -> Setup {
     let mesh = rectangle(WIDTH, HEIGHT, edge);
     let paper = Material::preset("printer-paper").expect("printer-paper");
     let mat = Material::new(
@@ -97,6 +97,7 @@ fn setup(edge: f64, youngs_scale: f64) -> Setup {
     .expect("scaled printer paper");
     let opts = ModelOptions {
         gravity: Some(Vec3::new(0.0, 0.0, -9.81)),
+        bending,
         ..ModelOptions::default()
     };
     let model = ShellModel::new(&mesh, &mat, &opts).expect("model");
@@ -176,14 +177,21 @@ fn integrate(
 }
 
 /// The reference trajectory: Newmark (average acceleration) at `dt_ref` on a mesh of edge
-/// `edge`.
+/// `edge`, with hinges.
 pub fn reference(edge: f64, dt_ref: f64, horizon: f64) -> Trajectory {
-    reference_with(edge, dt_ref, horizon, 1.0)
+    reference_with(edge, dt_ref, horizon, 1.0, BendingModel::Hinge)
 }
 
-/// [`reference()`] for paper whose Young's modulus is scaled by `youngs_scale`.
-pub fn reference_with(edge: f64, dt_ref: f64, horizon: f64, youngs_scale: f64) -> Trajectory {
-    let mut s = setup(edge, youngs_scale);
+/// [`reference()`] for paper whose Young's modulus is scaled by `youngs_scale`, bending by
+/// `bending`.
+pub fn reference_with(
+    edge: f64,
+    dt_ref: f64,
+    horizon: f64,
+    youngs_scale: f64,
+    bending: BendingModel,
+) -> Trajectory {
+    let mut s = setup(edge, youngs_scale, bending);
     let params = SolverParams::new(Integrator::NEWMARK);
     let (tr, err) = integrate(&mut s, &params, dt_ref, horizon, None);
     assert!(err.is_none(), "the swing reference failed: {err:?}");
@@ -191,7 +199,8 @@ pub fn reference_with(edge: f64, dt_ref: f64, horizon: f64, youngs_scale: f64) -
 }
 
 /// Runs the swing at `config` over `horizon` s against `same_mesh` (the reference on the
-/// same mesh) and `refined` (on the mesh refined twice). Errors: `total` (the headline),
+/// same mesh) and `refined` (on the mesh refined twice), both made with `config`'s bending
+/// model. Errors: `total` (the headline),
 /// `temporal`, `spatial`, `amplitude` (late amplitude over the reference's, not an error:
 /// 1 is perfect).
 pub fn run(config: &Config, horizon: f64, same_mesh: &Trajectory, refined: &Trajectory) -> Run {
@@ -208,7 +217,7 @@ pub fn run_with(
     youngs_scale: f64,
 ) -> Run {
     let mut meter = Meter::start();
-    let mut s = setup(config.edge_length, youngs_scale);
+    let mut s = setup(config.edge_length, youngs_scale, config.bending);
     let (tr, err) = integrate(
         &mut s,
         &config.params(),

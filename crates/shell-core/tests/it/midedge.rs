@@ -569,20 +569,20 @@ fn a_narrow_strip_bends_anticlastically_with_the_materials_poisson_ratio() {
     }
 }
 
-/// A cantilever of ν = 0 paper (E = 3.5 GPa, t = 0.07 mm, ρ = 857 kg/m³: no anticlastic
-/// curvature, so the plate's `D b` is the beam's `E t³ b / 12`) under its own weight
-/// (w = 1), its rows across it and its clamp's faces rigid
-/// ([`shell_core::ShellModel::clamp_pinned_faces`]), solved quasi-static from flat: the tip
-/// deflection's relative error against the elastica on `n` elements along L.
-fn nu0_cantilever_error(n: usize) -> f64 {
+/// A cantilever of kami-like paper (E = 3.5 GPa, t = 0.07 mm, ρ = 857 kg/m³) with Poisson
+/// ratio `nu`, `width` × L wide, under its own weight (w = 1), its rows across it and its
+/// clamp's faces rigid ([`shell_core::ShellModel::clamp_pinned_faces`]), solved quasi-static
+/// from flat: the tip deflection's relative error against the elastica with the plate's
+/// `D b` on `n` elements along L.
+fn cantilever_error(n: usize, nu: f64, width: f64) -> f64 {
     use shell_core::{Integrator, Pins, Schedule, SolverParams, State, Workspace};
-    let mat = Material::new(3.5e9, 0.0, 7e-5, 857.0).unwrap();
+    let mat = Material::new(3.5e9, nu, 7e-5, 857.0).unwrap();
     let g = 9.81;
     let l = (mat.bending_stiffness() / (mat.mass_per_area() * g)).cbrt();
     // Rows of height a along the strip; the clamp is the first row.
     let a = l / n as f64;
     let ell = 2.0 * a / 3f64.sqrt();
-    let b = (l / 4.0 / ell).round().max(1.0) * ell;
+    let b = (width * l / ell).round().max(1.0) * ell;
     let across = Mesh::rectangle(b, l + a, Resolution::EdgeLength(ell)).unwrap();
     let uv = across.uvs().iter().map(|p| [p[1], b - p[0]]).collect();
     let tris: Vec<[u32; 3]> = across
@@ -629,11 +629,15 @@ fn nu0_cantilever_error(n: usize) -> f64 {
     -z / l / d_ref - 1.0
 }
 
-/// The ν = 0 cantilever converges to the plate's elastica at second order. Measured: +1.56,
-/// +0.39, +0.098, +0.025 % at 8, 16, 32, 64 elements along L.
+/// Without the Poisson effect (ν = 0: no anticlastic curvature, so the plate's `D b` is the
+/// beam's `E t³ b / 12`) an L/4 wide cantilever converges to the plate's elastica at second
+/// order. Measured: +1.56, +0.39, +0.098, +0.025 % at 8, 16, 32, 64 elements along L.
 #[test]
 fn a_cantilever_without_poisson_effect_converges_to_the_plates_elastica() {
-    let (coarse, fine) = (nu0_cantilever_error(16), nu0_cantilever_error(32));
+    let (coarse, fine) = (
+        cantilever_error(16, 0.0, 0.25),
+        cantilever_error(32, 0.0, 0.25),
+    );
     eprintln!(
         "ν = 0 cantilever, mid-edge: {:+.3} % at 16, {:+.3} % at 32 elements",
         100.0 * coarse,
@@ -643,5 +647,28 @@ fn a_cantilever_without_poisson_effect_converges_to_the_plates_elastica() {
     assert!(
         fine.abs() < 0.35 * coarse.abs(),
         "no second-order convergence: {coarse:e} → {fine:e}"
+    );
+}
+
+/// With ν = 0.3 a gently bent strip is softer than the wide plate's `D b` by an edge effect:
+/// near its free sides it relieves its curvature across (a layer about √(R t) wide, a few mm
+/// here), so the excess falls as the strip widens. Measured at 32 elements (ν = 0.3 / ν = 0):
+/// width L/8 +5.09 / +0.098 %, L/4 +2.09 / +0.098 %, L/2 +1.09 / +0.098 %, L +0.59 /
+/// +0.098 %: halving with each doubling of the width, while without the Poisson effect the
+/// error is the mesh's alone.
+#[test]
+fn a_gently_bent_strip_is_softer_than_the_wide_plate_by_its_edges() {
+    let narrow = cantilever_error(32, 0.3, 0.25);
+    let wide = cantilever_error(32, 0.3, 1.0);
+    eprintln!(
+        "ν = 0.3 cantilever, mid-edge, w = 1: {:+.3} % at width L/4, {:+.3} % at width L",
+        100.0 * narrow,
+        100.0 * wide
+    );
+    assert!(narrow > 0.01 && wide > 0.0, "{narrow:e}, {wide:e}");
+    let ratio = narrow / wide;
+    assert!(
+        (2.5..5.0).contains(&ratio),
+        "excess ratio {ratio} for a 4× wider strip"
     );
 }
