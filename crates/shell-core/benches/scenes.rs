@@ -5,8 +5,9 @@
 //! bit-identical results).
 //!
 //! `cargo bench -p shell-core --bench scenes [-- NAME ...] [-- --out FILE] [-- --bending
-//! MODEL]` prints a table and writes `bench/results/scenes.json` (or FILE); NAME picks assets
-//! by file stem, MODEL (`hinge` or `midedge`) replaces every script's `[paper] bending`.
+//! MODEL]` prints a table and writes `bench/results/scenes.json` (or FILE, relative to the
+//! repository's root); NAME picks assets by file stem, MODEL (`hinge` or `midedge`) replaces
+//! every script's `[paper] bending`.
 
 #[path = "../../../bench/machine.rs"]
 mod machine;
@@ -140,11 +141,14 @@ fn main() {
         .filter(|a| a != "--bench")
         .collect();
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    // A relative FILE is taken from the repository's root (cargo runs benches in the crate's
+    // directory).
     let out = args
         .iter()
         .position(|a| a == "--out")
-        .and_then(|i| args.get(i + 1).cloned())
-        .unwrap_or_else(|| format!("{root}/bench/results/scenes.json"));
+        .and_then(|i| args.get(i + 1))
+        .map(|f| std::path::Path::new(root).join(f))
+        .unwrap_or_else(|| std::path::Path::new(root).join("bench/results/scenes.json"));
     let bending = args
         .iter()
         .position(|a| a == "--bending")
@@ -221,5 +225,5 @@ fn main() {
         let _ = std::fs::create_dir_all(dir);
     }
     std::fs::write(&out, json).unwrap();
-    println!("wrote {out}");
+    println!("wrote {}", out.display());
 }
