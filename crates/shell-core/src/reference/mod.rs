@@ -267,7 +267,7 @@ pub(crate) fn rectangle(length: f64, width: f64, edge: f64) -> Mesh {
 /// so that every row boundary is a straight column of edges (a clamp's edge, the tip, and
 /// every generator of a cylindrical bend). Returns the mesh (x along the strip from 0) and
 /// `a`.
-pub(crate) fn strip_rows_across(free: f64, width: f64, edge: f64, clamps: usize) -> (Mesh, f64) {
+pub fn strip_rows_across(free: f64, width: f64, edge: f64, clamps: usize) -> (Mesh, f64) {
     let a = free / (free / (edge * 3f64.sqrt() / 2.0)).round().max(2.0);
     let ell = 2.0 * a / 3f64.sqrt();
     let b = whole_steps(width, ell);

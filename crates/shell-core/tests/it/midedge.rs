@@ -579,18 +579,11 @@ fn cantilever_error(n: usize, nu: f64, width: f64) -> f64 {
     let mat = Material::new(3.5e9, nu, 7e-5, 857.0).unwrap();
     let g = 9.81;
     let l = (mat.bending_stiffness() / (mat.mass_per_area() * g)).cbrt();
-    // Rows of height a along the strip; the clamp is the first row.
-    let a = l / n as f64;
-    let ell = 2.0 * a / 3f64.sqrt();
-    let b = (width * l / ell).round().max(1.0) * ell;
-    let across = Mesh::rectangle(b, l + a, Resolution::EdgeLength(ell)).unwrap();
-    let uv = across.uvs().iter().map(|p| [p[1], b - p[0]]).collect();
-    let tris: Vec<[u32; 3]> = across
-        .triangles()
-        .iter()
-        .map(|t| t.map(|v| v.idx() as u32))
-        .collect();
-    let mesh = Mesh::from_triangles(uv, &tris).unwrap();
+    // Rows of height a = L/n along the strip; the clamp is the first row.
+    let row = l / n as f64;
+    let (mesh, a) =
+        shell_core::reference::strip_rows_across(l, width * l, 2.0 * row / 3f64.sqrt(), 1);
+    assert!((a - row).abs() < 1e-12 * l);
     let opts = shell_core::ModelOptions {
         gravity: Some(Vec3::new(0.0, 0.0, -g)),
         bending: shell_core::BendingModel::Midedge,
