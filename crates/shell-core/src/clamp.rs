@@ -18,9 +18,10 @@ impl ShellModel {
     /// `reference::rollup`, behind the `reference` feature).
     ///
     /// Under [`crate::BendingModel::Midedge`] the clamp's faces leave the bending energy and
-    /// the free faces beside them take the clamp's normal at the shared edge, where the
-    /// clamp holds the slope (an average with the clamp's face would put half the slope jump
-    /// into the clamp).
+    /// a free face beside one counts its entry at the shared edge twice, as if the paper's
+    /// normal there were the clamp's, which holds the slope (the plain average with the
+    /// clamp's face would read half the slope jump; `energy::midedge` has why not the clamp's
+    /// normal itself).
     ///
     /// Apply it once, after building the model and pinning the clamps: it scales the current
     /// coefficients. Pins that hold faces still but are not clamps (a few vertices held

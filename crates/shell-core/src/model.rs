@@ -658,9 +658,9 @@ impl ShellModel {
     }
 
     /// Under [`BendingModel::Midedge`]: the faces marked `rigid` (by face index) are a clamp,
-    /// outside the sheet (no bending energy), and a free face beside one takes the clamp's
-    /// normal at their shared edge ([`MidedgeRest::held`]): the clamp holds the paper's
-    /// slope there. Returns how many edges are held; no effect under hinges.
+    /// outside the sheet (no bending energy), and a free face beside one holds their shared
+    /// edge ([`MidedgeRest::held`]: the clamp holds the paper's slope there). Returns how many
+    /// edges are held; no effect under hinges.
     pub(crate) fn hold_midedge_clamps(&mut self, rigid: &[bool]) -> usize {
         if self.midedge.is_empty() {
             return 0;
