@@ -111,13 +111,9 @@ fn run(path: &std::path::Path, bending: Option<&str>) -> Row {
     let angles = sim.model().angles(x);
     let (mut sum, mut n) = (0.0, 0);
     // A crease's target is the rest angle it ended on (a sequence may refold it).
-    let rest = sim.model().rest_angles();
-    for ((a, t), r) in angles
-        .iter()
-        .zip(sim.model().crease_target_angles())
-        .zip(rest)
-    {
-        if t.is_some() {
+    let model = sim.model();
+    for (i, (a, r)) in angles.iter().zip(model.rest_angles()).enumerate() {
+        if model.is_crease(i) {
             let d = (a - r).abs().to_degrees();
             row.crease_max = row.crease_max.max(d);
             sum += d;

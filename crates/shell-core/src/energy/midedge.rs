@@ -336,8 +336,8 @@ fn entry_derivatives(q: &[Vec3; 3], o: Vec3, k: usize) -> (f64, Vec12, Mat12) {
         let xh = x / l;
         (xh, (Matrix3::identity() - xh * xh.transpose()) / l, l)
     };
-    let q_of = |xh: &Vec3, proj: &Matrix3<f64>, l: f64, y: &Vec3| -> Matrix3<f64> {
-        let py = proj * y;
+    // Q(x, y), given `py = P(x) y` (which the callers need as well).
+    let q_of = |xh: &Vec3, proj: &Matrix3<f64>, l: f64, y: &Vec3, py: &Vec3| -> Matrix3<f64> {
         -(py * xh.transpose() + xh * py.transpose() + xh.dot(y) * proj) / l
     };
     let jns = crosses.map(|(u, tu, v, tv)| {
@@ -366,10 +366,12 @@ fn entry_derivatives(q: &[Vec3; 3], o: Vec3, k: usize) -> (f64, Vec12, Mat12) {
     let lam = proj * w;
     let grad = jw.transpose() * mh + jm.transpose() * lam;
     let cross_w = jw.transpose() * proj * jm;
-    let mut hess = cross_w + cross_w.transpose() + jm.transpose() * q_of(&mh, &proj, l, &w) * jm;
+    let mut hess =
+        cross_w + cross_w.transpose() + jm.transpose() * q_of(&mh, &proj, l, &w, &lam) * jm;
     for (((_, tu, _, tv), (nh, r, ln)), jn) in crosses.iter().zip(&units).zip(&jns) {
-        hess += jn.transpose() * q_of(nh, r, *ln, &lam) * jn;
-        let mu = (r * lam).cross_matrix();
+        let r_lam = r * lam;
+        hess += jn.transpose() * q_of(nh, r, *ln, &lam, &r_lam) * jn;
+        let mu = r_lam.cross_matrix();
         for &(i, si) in tu {
             for &(j, tj) in tv {
                 let mut uv = hess.fixed_view_mut::<3, 3>(3 * i, 3 * j);
